@@ -43,6 +43,7 @@ import pandas as pd
 
 from railcorr import passage as psg
 from railcorr import roughness as rough
+from railcorr import wear as wr
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
@@ -171,6 +172,10 @@ def _one_realisation(args):
             for k_, v_ in res.diagnostics.items():
                 if k_.endswith(("_steps", "_table", "_reversals")):
                     step_diag[k_] = step_diag.get(k_, 0) + int(v_)
+        if wear.peak_resistance_ratio != 1.0:
+            # the wear resistance of the rail where it is worn, from the
+            # profile this step started from (wear is linear in Cw)
+            depth *= wr.resistance_factor(r, dx, wear)[j0:j0 + m]
         r[j0:j0 + m] -= depth * fade
         wears.append(rough.Profile(x=prof.x[i0:i0 + n].copy(),
                                    r=depth[edge:edge + n].copy()))
@@ -231,14 +236,38 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
     """
     traffic = _check(traffic, n_realisations, n_steps, years)
     spectrum = rough.initial_spectrum() if initial is None else initial
-    jobs = [(track, traffic, spectrum, seed + i, int(n_steps), float(years),
+    jobs = _jobs(track, traffic, spectrum, n_realisations, n_steps, years,
+                 seed, numerics, contact, wear, n_per_band, lambda_min_m,
+                 lambda_max_m)
+    results = run_jobs(jobs, executor, progress, [track], numerics)
+    return _result(results, track, traffic, spectrum, n_realisations,
+                   n_steps, years, seed, numerics, contact, wear, n_per_band,
+                   lambda_min_m, lambda_max_m)
+
+
+def _jobs(track, traffic, spectrum, n_realisations, n_steps, years, seed,
+          numerics, contact, wear, n_per_band, lambda_min_m, lambda_max_m):
+    """One job per realisation (seed ``seed + i``) for the executor."""
+    return [(track, traffic, spectrum, seed + i, int(n_steps), float(years),
              numerics, contact, wear, n_per_band, lambda_min_m, lambda_max_m)
             for i in range(int(n_realisations))]
+
+
+def run_jobs(jobs, executor="process", progress=True, tracks=(),
+             numerics=psg.Numerics(), desc="realisations"):
+    """Run realisation jobs through an executor; results in job order.
+
+    ``executor="process"`` makes a pool over the machine's cores for these
+    jobs (the track modes of ``tracks`` are built first, so that forked
+    workers inherit them), ``"serial"`` runs them here, any
+    :class:`concurrent.futures.Executor` is used as it is.
+    """
     own = None
     if executor == "process":
         # a forked worker inherits the parent's cached track modes
-        psg.complex_modes(track, numerics.f_max_hz
-                          if numerics.f_max_hz is not None else np.inf)
+        for trk_ in tracks:
+            psg.complex_modes(trk_, numerics.f_max_hz
+                              if numerics.f_max_hz is not None else np.inf)
         own = executor = cf.ProcessPoolExecutor(
             max_workers=min(len(jobs), os.cpu_count() or 1))
     elif executor in (None, "serial"):
@@ -249,18 +278,23 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
         if progress:
             from tqdm.auto import tqdm
 
-            bar = tqdm(total=len(futures), desc="realisations",
-                       unit="realisation")
+            bar = tqdm(total=len(futures), desc=desc, unit="realisation")
         for fut in cf.as_completed(futures):
             fut.result()
             if bar is not None:
                 bar.update(1)
         if bar is not None:
             bar.close()
-        results = [f.result() for f in futures]   # in seed order
+        return [f.result() for f in futures]   # in job order
     finally:
         if own is not None:
             own.shutdown()
+
+
+def _result(results, track, traffic, spectrum, n_realisations, n_steps,
+            years, seed, numerics, contact, wear, n_per_band, lambda_min_m,
+            lambda_max_m) -> GrowthResult:
+    """Assemble the realisations' results into a :class:`GrowthResult`."""
     per_real = [r[0] for r in results]
     stack = np.stack([d.to_numpy() for d in per_real])       # (real, band, step)
     mean = 10 * np.log10(np.mean(10 ** (stack / 10), axis=0))
@@ -288,8 +322,12 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
 
 def _plain(obj):
     if dataclasses.is_dataclass(obj):
+        # a field added after the first caches, at the default that
+        # reproduces the earlier model, leaves the record as it was
         return {f.name: _plain(getattr(obj, f.name))
-                for f in dataclasses.fields(obj)}
+                for f in dataclasses.fields(obj)
+                if not (f.metadata.get("omit_default")
+                        and getattr(obj, f.name) == f.default)}
     if isinstance(obj, (list, tuple)):
         return [_plain(o) for o in obj]
     if isinstance(obj, pd.Series):

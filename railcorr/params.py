@@ -49,10 +49,18 @@ def to_kmh(speed: float) -> float:
 
 
 def _p(default: Any, unit: str, doc: str, lo: float = 0.0, hi: float = INF,
-       lo_incl: bool = False, hi_incl: bool = True) -> Any:
-    """A dataclass field carrying its unit, description and allowed range."""
+       lo_incl: bool = False, hi_incl: bool = True,
+       omit_default: bool = False) -> Any:
+    """A dataclass field carrying its unit, description and allowed range.
+
+    ``omit_default``: a field added after results were first cached; at its
+    default (which reproduces the model before the field existed) it is left
+    out of parameter records (:func:`railcorr.growth.parameter_record`), so
+    those caches stay valid.
+    """
     return field(default=default, metadata={
-        "unit": unit, "doc": doc, "range": (lo, hi, lo_incl, hi_incl)})
+        "unit": unit, "doc": doc, "range": (lo, hi, lo_incl, hi_incl),
+        "omit_default": omit_default})
 
 
 def _range_text(lo: float, hi: float, lo_incl: bool, hi_incl: bool) -> str:
@@ -100,6 +108,22 @@ class Rail(_Validated):
     rotary_inertia: float = _p(0.167, "kg m", "rotary inertia per length rho*I")
     density: float = _p(7800.0, "kg/m^3", "steel density rho")
     head_height: float = _p(0.0839, "m", "rail head top above neutral axis")
+    loss_factor: float = _p(
+        0.0, "-", "added rail loss factor at loss_factor_frequency "
+        "(stiffness-proportional damping; 0: the paper's undamped rail)",
+        lo_incl=True, hi=1.0, omit_default=True)
+    loss_factor_frequency: float = _p(
+        1000.0, "Hz", "frequency at which the rail loss factor holds",
+        omit_default=True)
+
+    @property
+    def damping_coefficient(self) -> float:
+        """Stiffness-proportional damping ``beta = eta / omega_ref``, s.
+
+        The rail's damping matrix is ``beta * K_rail``: the loss factor of a
+        rail mode at frequency ``f`` is ``eta * f / loss_factor_frequency``.
+        """
+        return self.loss_factor / (2.0 * math.pi * self.loss_factor_frequency)
 
 
 @dataclass(frozen=True)
@@ -145,6 +169,13 @@ class Track(_Validated):
         Boundary condition at both rail ends (the paper: clamped).
     pad_model : {"point", "distributed"}
         Rail pad as a point support (default) or spread over ``pad.length``.
+    sleeper_spacings : tuple of float, m
+        Empty (default): every sleeper ``sleeper.spacing`` from the next.
+        Otherwise the ``n_bays - 1`` distances between consecutive sleepers
+        (an irregular track, see :func:`railcorr.remedies.random_spacing`);
+        the rail still runs half a nominal spacing beyond the outer sleepers.
+        Needs an even ``elements_per_bay`` (nodes at the sleepers and at the
+        midpoints between them).
     """
 
     rail: Rail = field(default_factory=Rail)
@@ -158,6 +189,9 @@ class Track(_Validated):
     end_condition: str = "clamped"
     pad_model: str = "point"
     name: str = "track"
+    sleeper_spacings: tuple = field(default=(), metadata={
+        "unit": "m", "omit_default": True,
+        "doc": "distances between consecutive sleepers (empty: regular)"})
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -185,15 +219,76 @@ class Track(_Validated):
                 f"Pad.length = {self.pad.length!r} m must be shorter than "
                 f"Sleeper.spacing = {self.sleeper.spacing!r} m (pads of "
                 "neighbouring sleepers would overlap)")
+        self._check_spacings()
+
+    def _check_spacings(self) -> None:
+        gaps = self.sleeper_spacings
+        if isinstance(gaps, (str, bytes)) or not hasattr(gaps, "__len__"):
+            raise ValueError(
+                "Track.sleeper_spacings must be a sequence of distances in m "
+                f"(or empty for a regular track), got {gaps!r}")
+        try:
+            gaps = tuple(float(g) for g in gaps)
+        except (TypeError, ValueError):
+            raise ValueError(
+                "Track.sleeper_spacings must hold numbers (m), got "
+                f"{self.sleeper_spacings!r}") from None
+        object.__setattr__(self, "sleeper_spacings", gaps)
+        if not gaps:
+            return
+        if len(gaps) != self.n_bays - 1:
+            raise ValueError(
+                f"Track.sleeper_spacings has {len(gaps)} distances; a track "
+                f"of n_bays = {self.n_bays} sleepers needs n_bays - 1 = "
+                f"{self.n_bays - 1}")
+        if self.elements_per_bay % 2:
+            raise ValueError(
+                f"Track.elements_per_bay = {self.elements_per_bay} must be "
+                "even for irregular sleeper spacings (a node at each sleeper "
+                "and at each midpoint)")
+        s = self.sleeper.spacing
+        lo, hi = max(0.5 * s, self.pad.length), 1.5 * s
+        for j, g in enumerate(gaps):
+            if not (math.isfinite(g) and lo < g <= hi):
+                why = (" (pads of neighbouring sleepers would overlap)"
+                       if g <= self.pad.length else "")
+                raise ValueError(
+                    f"Track.sleeper_spacings[{j}] = {g!r} m is outside the "
+                    f"allowed range ({lo:g}, {hi:g}] m (between "
+                    f"max(0.5 x Sleeper.spacing, Pad.length) and 1.5 x "
+                    f"Sleeper.spacing){why}")
+
+    @property
+    def regular(self) -> bool:
+        """True when every sleeper is ``sleeper.spacing`` from the next."""
+        return not self.sleeper_spacings
+
+    @property
+    def sleeper_positions(self) -> tuple:
+        """Model coordinates of the sleepers, m (the first at spacing / 2)."""
+        s = self.sleeper.spacing
+        if self.regular:
+            return tuple((j + 0.5) * s for j in range(self.n_bays))
+        pos, x = [0.5 * s], 0.5 * s
+        for g in self.sleeper_spacings:
+            x += g
+            pos.append(x)
+        return tuple(pos)
 
     @property
     def length(self) -> float:
         """Length of the model, m."""
-        return self.n_bays * self.sleeper.spacing
+        if self.regular:
+            return self.n_bays * self.sleeper.spacing
+        return self.sleeper_positions[-1] + 0.5 * self.sleeper.spacing
 
     @property
     def element_length(self) -> float:
-        """Length of one rail element, m."""
+        """Length of one rail element at the nominal spacing, m.
+
+        On an irregular track each bay has its own element length
+        (:attr:`railcorr.track.TrackModel.element_lengths`).
+        """
         return self.sleeper.spacing / self.elements_per_bay
 
 
@@ -266,11 +361,24 @@ class Contact(_Validated):
 
 @dataclass(frozen=True)
 class Wear(_Validated):
-    """Frictional-power wear law, Delta m = Cw * w_f (paper Eq. 6)."""
+    """Frictional-power wear law, Delta m = Cw * w_f (paper Eq. 6).
+
+    With ``peak_resistance_ratio`` > 1 the wear resistance depends on the
+    place (:func:`railcorr.wear.resistance_factor`): where the rail stands
+    above its local mean line (a corrugation peak, where a white etching
+    layer forms) ``Cw`` is divided by the ratio.
+    """
 
     coefficient: float = _p(2.5e-9, "kg/(N m)", "wear coefficient Cw",
                             lo_incl=True, hi=1e-6)
     rail_density: float = _p(7800.0, "kg/m^3", "rail steel density rho")
+    peak_resistance_ratio: float = _p(
+        1.0, "-", "wear resistance on roughness peaks / in the troughs "
+        "(a white etching layer on the peaks: 2, paper Sect. 2)",
+        lo=1.0, lo_incl=True, hi=100.0, omit_default=True)
+    peak_mean_window: float = _p(
+        0.1, "m", "length of the local mean line above which the rail is a "
+        "peak", hi=10.0, omit_default=True)
 
 
 @dataclass(frozen=True)

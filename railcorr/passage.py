@@ -533,7 +533,7 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
         x=x, x_load=x_load, speed=speed, dt=numerics.dt,
         dofs=np.ascontiguousarray(dofs),
         nw=np.ascontiguousarray(nw), npsi=np.ascontiguousarray(npsi),
-        g_el=(_element_flexibility(track, x_load) if numerics.enrich_elements
+        g_el=(_element_flexibility(model, x_load) if numerics.enrich_elements
               else np.zeros(x.size)),
         a_grid=a_grid, r_tab=r_tab, r1_tab=r1_tab, r2_tab=r2_tab,
         k0=k0, dk=dk, tab_alpha=ta, tab_beta=tb, tab_ch=tch, tab_c11=tc11,
@@ -593,7 +593,7 @@ def _filter_tables(profile, x, a_grid):
     return [np.einsum("kna,kn->na", nodes, wk[..., 0]) for wk in (w0, w1, w2)]
 
 
-@functools.lru_cache(maxsize=16)
+@functools.lru_cache(maxsize=1024)
 def _element_flexibility_table(rail, le, n=401):
     """In-element static flexibility of the rail under a load, on [0, 1].
 
@@ -614,20 +614,37 @@ def _element_flexibility_table(rail, le, n=401):
     """
     xi = np.linspace(0.0, 1.0, n)
     g = np.zeros(n)
-    for i in range(1, n - 1):
-        k1, _ = trk.element_matrices(rail, xi[i] * le)
-        k2, _ = trk.element_matrices(rail, (1.0 - xi[i]) * le)
-        ks = k1[2:, 2:] + k2[:2, :2]      # middle node (w, psi), ends clamped
-        g[i] = np.linalg.solve(ks, np.array([1.0, 0.0]))[0]
+    ei, kga = rail.bending_stiffness, rail.shear_stiffness
+    # middle node (w, psi) of the two parts, ends clamped: Przemieniecki's
+    # closed-form stiffness, the blocks at the shared node
+    l1, l2 = xi[1:-1] * le, (1.0 - xi[1:-1]) * le
+    p1, p2 = 12 * ei / (kga * l1**2), 12 * ei / (kga * l2**2)
+    c1, c2 = ei / ((1 + p1) * l1**3), ei / ((1 + p2) * l2**3)
+    kww = 12 * (c1 + c2)
+    kwp = 6 * (c2 * l2 - c1 * l1)
+    kpp = c1 * (4 + p1) * l1**2 + c2 * (4 + p2) * l2**2
+    g[1:-1] = kpp / (kww * kpp - kwp**2)
     return g
 
 
-def _element_flexibility(track, x):
-    """In-element flexibility at wheel positions ``x``, m/N."""
-    le = track.element_length
-    table = _element_flexibility_table(track.rail, le)
-    xi = (x / le) % 1.0
-    return np.interp(xi, np.linspace(0.0, 1.0, table.size), table)
+def _element_flexibility(model, x):
+    """In-element flexibility at wheel positions ``x``, m/N.
+
+    One table per distinct element length (one on a regular track).
+    """
+    node_x = model.node_x
+    e = np.clip(np.searchsorted(node_x, x, side="right") - 1, 0,
+                node_x.size - 2)
+    le = node_x[e + 1] - node_x[e]
+    xi = np.clip((x - node_x[e]) / le, 0.0, 1.0)
+    key = np.round(le, 12)
+    out = np.empty(x.size)
+    for length in np.unique(key):
+        sel = key == length
+        table = _element_flexibility_table(model.track.rail, float(length))
+        out[sel] = np.interp(xi[sel], np.linspace(0.0, 1.0, table.size),
+                             table)
+    return out
 
 
 def _taper(profile, x0, length):
@@ -1203,6 +1220,13 @@ def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
             raise ValueError(f"speed_kmh = {speed_kmh!r} km/h is outside the "
                              "allowed range (0, 500] km/h")
         speed = kmh(float(speed_kmh))
+    if (solver == "fast" and numerics.f_max_hz is not None
+            and not track.regular):
+        raise ValueError(
+            f"Numerics.f_max_hz = {numerics.f_max_hz!r} Hz: truncated modes "
+            "take their residual flexibility from one bay, which needs a "
+            "regular track; an irregular track (Track.sleeper_spacings) "
+            "needs f_max_hz = None (all modes)")
     t_start = time.perf_counter()
     if fixed_load_x_m is not None:
         fixed_load_x_m = trk.build(track).position_x(float(fixed_load_x_m))

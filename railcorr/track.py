@@ -130,10 +130,10 @@ def shape_functions(xi, length: float, phi: float):
     ----------
     xi : array_like, -
         Local coordinate ``(x - x1) / length`` in [0, 1].
-    length : float, m
-        Element length ``Le``.
-    phi : float, -
-        Shear parameter ``12 EI / (kGA Le^2)``.
+    length : float or array_like, m
+        Element length ``Le`` (an array: one per ``xi``).
+    phi : float or array_like, -
+        Shear parameter ``12 EI / (kGA Le^2)`` (likewise).
 
     Returns
     -------
@@ -147,7 +147,9 @@ def shape_functions(xi, length: float, phi: float):
     Friedman & Kosmatka (1993), Eqs. (19)-(20); see the module references.
     """
     s = np.asarray(xi, dtype=float)[..., None]
-    L = length
+    L = np.asarray(length, dtype=float)[..., None] if np.ndim(length) \
+        else length
+    phi = np.asarray(phi, dtype=float)[..., None] if np.ndim(phi) else phi
     d = 1.0 + phi
     one = np.ones_like(s)
     nw = np.concatenate([
@@ -268,16 +270,18 @@ class TrackModel:
     n_dof : int
         Number of free DOFs.
     node_x : numpy.ndarray, m
-        Rail node positions, ``i * element_length``.
+        Rail node positions, ``i * element_length`` on a regular track.
     sleeper_x : numpy.ndarray, m
-        Sleeper positions, ``(j + 0.5) * spacing``.
+        Sleeper positions, ``(j + 0.5) * spacing`` on a regular track,
+        ``track.sleeper_positions`` in general.
     sleeper_dofs : numpy.ndarray of int
         Free DOF index of each sleeper's vertical displacement.
     rail_dofs_w, rail_dofs_psi : numpy.ndarray of int
         Free DOF index of each rail node's displacement ``w`` and rotation
         ``psi``; ``-1`` where the DOF is constrained (rail ends).
     element_length : float, m
-        ``spacing / elements_per_bay``.
+        ``spacing / elements_per_bay`` (nominal; see :attr:`element_lengths`
+        for an irregular track).
     bandwidth : int
         Half-bandwidth of ``K + C + M`` in this DOF ordering.
     """
@@ -315,8 +319,17 @@ class TrackModel:
 
     @property
     def midspan_x(self) -> float:
-        """Midspan next to the centre sleeper (in ``+x``), m."""
-        return self.centre_sleeper_x + 0.5 * self.track.sleeper.spacing
+        """Midspan next to the centre sleeper (in ``+x``), m.
+
+        Midway between the centre sleeper and the next one.
+        """
+        j = self.centre_sleeper_index
+        return 0.5 * float(self.sleeper_x[j] + self.sleeper_x[j + 1])
+
+    @property
+    def element_lengths(self) -> np.ndarray:
+        """Length of each rail element, m (all equal on a regular track)."""
+        return np.diff(self.node_x)
 
     def position_x(self, position: Position) -> float:
         """A position keyword or coordinate as a model coordinate, m.
@@ -391,8 +404,7 @@ class TrackModel:
                 f"x = {bad!r} m is outside the model: allowed range "
                 f"[0, {L:g}] m")
         dofs, nw, npsi, _ = _shape_at(
-            np.clip(xa, 0.0, L), self.element_length,
-            _shear_parameter(self.track.rail, self.element_length),
+            np.clip(xa, 0.0, L), self.node_x, self.track.rail,
             self.rail_dofs_w, self.rail_dofs_psi)
         if scalar:
             return dofs[0], nw[0], npsi[0]
@@ -430,7 +442,8 @@ class TrackModel:
         x_response, x_force : sequence of {"sleeper", "midspan"} or float, m
             Positions of the response and force points.
         method : {"condensed", "lapack"}
-            ``"condensed"`` (default): every bay's interior is condensed
+            ``"condensed"`` (default; a regular track only -- an irregular
+            one always takes ``"lapack"``): every bay's interior is condensed
             onto its two midspan nodes (all bays are identical, so this is
             one small banded solve), the chain of bays is solved for the
             midspan nodes and the bays holding the points are recovered --
@@ -447,7 +460,8 @@ class TrackModel:
         f = _check_freqs(freqs_hz)
         xr = np.array([self.position_x(x) for x in x_response], dtype=float)
         xf = np.array([self.position_x(x) for x in x_force], dtype=float)
-        if method == "lapack":
+        if method == "lapack" or not self.track.regular:
+            # the bays of an irregular track differ: no condensed chain
             return self._frf_lapack(f, xr, xf)
         if method != "condensed":
             raise ValueError(f"method = {method!r} is not one of 'condensed', "
@@ -486,11 +500,10 @@ class TrackModel:
     def _local_shapes(self, x):
         """Cell index and the shape vector of each x in cell-local DOFs."""
         cell = self._cell
-        le = self.element_length
-        phi = _shear_parameter(self.track.rail, le)
         n_loc = cell.interior_pos.size
         # element holding x (left element at nodes), then its cell
-        _, nw, _, e = _shape_at(x, le, phi, np.arange(len(self.node_x)),
+        _, nw, _, e = _shape_at(x, self.node_x, self.track.rail,
+                                np.arange(len(self.node_x)),
                                 np.arange(len(self.node_x)))
         c = e // cell.epb
         el = e - c * cell.epb
@@ -618,14 +631,17 @@ def _band_solve(U, B, scale):
     return B, ratio
 
 
-def _shape_at(x, le, phi, dofs_w, dofs_psi):
-    n_el = len(dofs_w) - 1
-    e = np.clip(np.floor(x / le).astype(int), 0, n_el - 1)
+def _shape_at(x, node_x, rail, dofs_w, dofs_psi):
+    """Element, DOFs and shape functions at positions ``x`` of a mesh."""
+    n_el = len(node_x) - 1
+    lengths = np.diff(node_x)
+    tol = 1e-9 * lengths.min()
     # a point on a node belongs to the element on its left
-    on_node = np.isclose(x, e * le, rtol=0, atol=1e-9 * le) & (e > 0)
-    e = np.where(on_node, e - 1, e)
-    xi = np.clip((x - e * le) / le, 0.0, 1.0)
-    nw, npsi, _, _ = shape_functions(xi, le, phi)
+    e = np.searchsorted(node_x, np.asarray(x, float) - tol, side="left") - 1
+    e = np.clip(e, 0, n_el - 1)
+    le = lengths[e]
+    xi = np.clip((x - node_x[e]) / le, 0.0, 1.0)
+    nw, npsi, _, _ = shape_functions(xi, le, _shear_parameter(rail, le))
     dofs = np.stack([dofs_w[e], dofs_psi[e], dofs_w[e + 1], dofs_psi[e + 1]],
                     axis=1)
     nw = np.where(dofs >= 0, nw, 0.0)
@@ -673,17 +689,83 @@ def _upper_band(A: sp.spmatrix) -> np.ndarray:
     return U
 
 
-def _assemble(track: Track, nb: int, end: str):
-    """Global K, C, M (full DOF numbering) and the constrained DOFs."""
+def _geometry(track: Track, nb: int):
+    """Rail node and sleeper positions of a model of ``nb`` bays, m.
+
+    Regular track: nodes every ``spacing / elements_per_bay`` from 0,
+    sleepers at ``(j + 0.5) * spacing``.  Irregular track
+    (``track.sleeper_spacings``): ``elements_per_bay`` equal elements between
+    consecutive sleepers and half as many in each end half-bay, so a node
+    sits on every sleeper and midway between sleepers; with all distances
+    equal to the nominal spacing this is the regular mesh.
+    """
     epb = int(track.elements_per_bay)
     s = track.sleeper.spacing
-    le = s / epb
-    n_el = nb * epb
-    n_node = n_el + 1
-    sleeper_x = (np.arange(nb) + 0.5) * s
+    if track.regular or nb != track.n_bays:
+        return np.arange(nb * epb + 1) * (s / epb), (np.arange(nb) + 0.5) * s
+    sleeper_x = np.asarray(track.sleeper_positions, dtype=float)
+    half = epb // 2
+    pieces = [np.linspace(0.0, sleeper_x[0], half + 1)]
+    for a, b in zip(sleeper_x[:-1], sleeper_x[1:]):
+        pieces.append(np.linspace(a, b, epb + 1)[1:])
+    pieces.append(np.linspace(sleeper_x[-1], sleeper_x[-1] + 0.5 * s,
+                              half + 1)[1:])
+    return np.concatenate(pieces), sleeper_x
+
+
+def _element_groups(lengths):
+    """Distinct element lengths (to 1e-12 m) and each element's group."""
+    key = np.round(lengths, 12)
+    uniq, inv = np.unique(key, return_inverse=True)
+    return uniq, inv
+
+
+def _pad_pattern(track: Track, node_x, xs):
+    """Rail DOFs a pad at ``xs`` couples and its coupling weights.
+
+    Returns ``(nodes, kinds, nn, nvec)``: node index and kind (0: w,
+    1: psi) of each coupled rail DOF, the rail-rail weights ``nn`` (the pad
+    stiffness multiplies them) and the rail-sleeper weights ``nvec``.
+    """
+    n_el = node_x.size - 1
+    if track.pad_model == "point":
+        _, nw, _, e = _shape_at(np.array([xs]), node_x, track.rail,
+                                np.arange(n_el + 1), np.arange(n_el + 1))
+        nodes = np.array([e[0], e[0], e[0] + 1, e[0] + 1])
+        kinds = np.array([0, 1, 0, 1])
+        return nodes, kinds, np.outer(nw[0], nw[0]), nw[0]
+    a, b = xs - 0.5 * track.pad.length, xs + 0.5 * track.pad.length
+    tol = 1e-9 * track.sleeper.spacing
+    e0 = max(int(np.searchsorted(node_x, a + tol, side="right")) - 1, 0)
+    e1 = min(int(np.searchsorted(node_x, b - tol, side="left")), n_el)
+    nodes = np.repeat(np.arange(e0, e1 + 1), 2)
+    kinds = np.tile([0, 1], e1 - e0 + 1)
+    nn = np.zeros((nodes.size, nodes.size))
+    nvec = np.zeros(nodes.size)
+    for e in range(e0, e1):
+        lo, hi = max(a, node_x[e]), min(b, node_x[e + 1])
+        if hi <= lo:
+            continue
+        le = node_x[e + 1] - node_x[e]
+        xg = lo + (hi - lo) * _GX
+        wg = (hi - lo) * _GW / track.pad.length
+        nwg, _, _, _ = shape_functions((xg - node_x[e]) / le, le,
+                                       _shear_parameter(track.rail, le))
+        loc = 2 * (e - e0) + np.arange(4)
+        nn[np.ix_(loc, loc)] += np.einsum("g,gi,gj->ij", wg, nwg, nwg)
+        nvec[loc] += wg @ nwg
+    return nodes, kinds, nn, nvec
+
+
+def _assemble(track: Track, nb: int, end: str):
+    """Global K, C, M (full DOF numbering) and the constrained DOFs."""
+    node_x, sleeper_x = _geometry(track, nb)
+    n_node = node_x.size
+    n_el = n_node - 1
+    lengths = np.diff(node_x)
 
     # DOF numbering, sleepers interleaved after their nearest rail node
-    nearest = np.rint(sleeper_x / le).astype(int)
+    nearest = np.abs(sleeper_x[:, None] - node_x[None, :]).argmin(axis=1)
     full_w = np.empty(n_node, dtype=int)
     full_psi = np.empty(n_node, dtype=int)
     full_s = np.empty(nb, dtype=int)
@@ -708,57 +790,37 @@ def _assemble(track: Track, nb: int, end: str):
                                          if np.ndim(val) else val,
                                          r.shape).astype(float))
 
-    # rail elements
-    Ke, Me = element_matrices(track.rail, le)
+    # rail elements (one matrix per distinct length); the rail's added
+    # damping is stiffness-proportional, C_e = beta K_e
+    uniq, group = _element_groups(lengths)
+    pairs = [element_matrices(track.rail, le) for le in uniq]
+    Ke = np.stack([pairs[g][0] for g in range(uniq.size)])[group]
+    Me = np.stack([pairs[g][1] for g in range(uniq.size)])[group]
+    beta = track.rail.damping_coefficient
     edofs = np.stack([full_w[:-1], full_psi[:-1], full_w[1:], full_psi[1:]],
                      axis=1)
     r = np.repeat(edofs[:, :, None], 4, axis=2)
     c = np.repeat(edofs[:, None, :], 4, axis=1)
-    add(r, c, np.broadcast_to(Ke, r.shape), 0.0, np.broadcast_to(Me, r.shape))
+    add(r, c, Ke, beta * Ke if beta else 0.0, Me)
 
-    # pads (rail <-> sleeper), sleepers and ballast.  Every sleeper sits at
-    # the same place relative to the mesh, so the pad's coupling pattern is
-    # computed once (for sleeper 0) and shifted by whole bays.
+    # pads (rail <-> sleeper), sleepers and ballast.  On a regular track
+    # every sleeper sits at the same place relative to the mesh, so the
+    # pad's coupling pattern is computed once (for sleeper 0) and shifted by
+    # whole bays; on an irregular one it is computed for each sleeper.
     kp, cp = track.pad.stiffness, track.pad.damping
-    phi = _shear_parameter(track.rail, le)
-    xs = sleeper_x[0]
-    if track.pad_model == "point":
-        _, nw, _, e = _shape_at(np.array([xs]), le, phi, np.arange(n_node),
-                                np.arange(n_node))
-        nodes = np.array([e[0], e[0], e[0] + 1, e[0] + 1])
-        kinds = np.array([0, 1, 0, 1])
-        nvec = nw[0]
-        nn = np.outer(nvec, nvec)
+    epb = int(track.elements_per_bay)
+    if track.regular or nb != track.n_bays:
+        nodes, kinds, nn, nvec = _pad_pattern(track, node_x, sleeper_x[0])
+        pats = [(nodes + j * epb, kinds, nn, nvec) for j in range(nb)]
     else:
-        a, b = xs - 0.5 * track.pad.length, xs + 0.5 * track.pad.length
-        e0 = max(int(math.floor(a / le + 1e-9)), 0)
-        e1 = min(int(math.ceil(b / le - 1e-9)), n_el)
-        nodes = np.repeat(np.arange(e0, e1 + 1), 2)
-        kinds = np.tile([0, 1], e1 - e0 + 1)
-        nn = np.zeros((nodes.size, nodes.size))
-        nvec = np.zeros(nodes.size)
-        for e in range(e0, e1):
-            lo, hi = max(a, e * le), min(b, (e + 1) * le)
-            if hi <= lo:
-                continue
-            xg = lo + (hi - lo) * _GX
-            wg = (hi - lo) * _GW / track.pad.length
-            nwg, _, _, _ = shape_functions((xg - e * le) / le, le, phi)
-            loc = 2 * (e - e0) + np.arange(4)
-            nn[np.ix_(loc, loc)] += np.einsum("g,gi,gj->ij", wg, nwg, nwg)
-            nvec[loc] += wg @ nwg
-    shift = np.arange(nb)[:, None] * epb
-    pn = nodes[None, :] + shift                          # (nb, n_pad)
-    d = np.where(kinds[None, :] == 0, full_w[pn], full_psi[pn])
-    sd = np.broadcast_to(full_s[:, None], d.shape)
-    rr = np.broadcast_to(d[:, :, None], d.shape + (d.shape[1],))
-    cc_ = np.broadcast_to(d[:, None, :], rr.shape)
-    add(rr, cc_, np.broadcast_to(kp * nn, rr.shape),
-        np.broadcast_to(cp * nn, rr.shape), 0.0)
-    kn = np.broadcast_to(-kp * nvec, d.shape)
-    cn = np.broadcast_to(-cp * nvec, d.shape)
-    add(d, sd, kn, cn, 0.0)
-    add(sd, d, kn, cn, 0.0)
+        pats = [_pad_pattern(track, node_x, xs) for xs in sleeper_x]
+    for j, (pn, kinds, nn, nvec) in enumerate(pats):
+        d = np.where(kinds == 0, full_w[pn], full_psi[pn])
+        rr = np.broadcast_to(d[:, None], (d.size, d.size))
+        add(rr, rr.T, kp * nn, cp * nn, 0.0)
+        sd = np.full(d.size, full_s[j])
+        add(d, sd, -kp * nvec, -cp * nvec, 0.0)
+        add(sd, d, -kp * nvec, -cp * nvec, 0.0)
     add(full_s, full_s, kp + track.ballast.stiffness,
         cp + track.ballast.damping, track.sleeper.mass)
 
@@ -772,7 +834,8 @@ def _assemble(track: Track, nb: int, end: str):
              "pinned": [full_w[i] for i in ends], "free": []}[end]
     return dict(K=mats[0], C=mats[1], M=mats[2], full_w=full_w,
                 full_psi=full_psi, full_s=full_s, fixed=fixed, n_full=n_full,
-                le=le, sleeper_x=sleeper_x, node_x=np.arange(n_node) * le)
+                le=track.sleeper.spacing / epb, sleeper_x=sleeper_x,
+                node_x=node_x)
 
 
 def _build_cell(track: Track) -> _Cell:

@@ -48,7 +48,7 @@ import functools
 import numpy as np
 
 __all__ = ["depth_rate", "carter_power_centroid", "wear_offset",
-           "moving_mean", "deposit", "AVERAGING_WINDOW"]
+           "moving_mean", "deposit", "resistance_factor", "AVERAGING_WINDOW"]
 
 #: Time span of the paper's 20-evaluation mean (20 x 0.01 ms), s.
 AVERAGING_WINDOW = 0.2e-3
@@ -238,3 +238,41 @@ def deposit(x_wear, depth, x_grid):
             f"wear grid [{x_grid[0]:.4f}, {x_grid[-1]:.4f}] m is not covered "
             f"by the wear-centre path [{x_wear[0]:.4f}, {x_wear[-1]:.4f}] m")
     return np.interp(x_grid, x_wear, depth), reversals
+
+
+def resistance_factor(r, dx, wear):
+    """Local wear coefficient ``Cw(x) / Cw``: lower on the roughness peaks.
+
+    The paper (Sect. 2, after Grassie and Kalousek): white etching layers
+    form on corrugation peaks, where the wear resistance is about twice that
+    in the troughs.  Here a point of the rail is on a peak when its height
+    stands above the local mean line, the centred moving mean of the profile
+    over ``wear.peak_mean_window``; there ``Cw`` is divided by
+    ``wear.peak_resistance_ratio`` (1: uniform rail, the paper's model).
+
+    Parameters
+    ----------
+    r : array_like, m
+        Rail height (positive up) on a uniform grid.
+    dx : float, m
+        Grid spacing.
+    wear : railcorr.params.Wear
+
+    Returns
+    -------
+    numpy.ndarray, -
+        ``1 / peak_resistance_ratio`` on the peaks, 1 elsewhere.
+    """
+    r = np.asarray(r, dtype=float)
+    if not (np.isfinite(dx) and dx > 0):
+        raise ValueError(f"dx = {dx!r} m must be finite and > 0 m")
+    ratio = float(wear.peak_resistance_ratio)
+    if ratio == 1.0:
+        return np.ones_like(r)
+    n = max(1, int(round(wear.peak_mean_window / dx)))
+    if n > r.size:
+        raise ValueError(
+            f"Wear.peak_mean_window = {wear.peak_mean_window:g} m is longer "
+            f"than the profile ({r.size * dx:g} m)")
+    peak = r > moving_mean(r, n)
+    return np.where(peak, 1.0 / ratio, 1.0)

@@ -1,0 +1,242 @@
+"""Parameter sweeps through the growth pipeline, as one tidy table.
+
+A sweep is a list of :class:`Variant` -- a track, a traffic and a wear law
+each, labelled by the parameter they vary -- grown by the paper's scheme
+(:func:`railcorr.growth.grow`) with the same seeds, so every variant starts
+from the same initial profiles and the differences between variants are
+not blurred by the draw of the roughness.  All variants' realisations go
+through one :class:`concurrent.futures.Executor` at once (the same
+``executor`` argument as :func:`railcorr.growth.grow`) under one progress
+bar.
+
+The result is tidy: one row per variant and band, with the initial level,
+the level after the run, the growth and their spreads over the
+realisations.  :func:`cached_run` stores it under ``data/results/`` with
+the parameters and their hash, like :func:`railcorr.growth.cached_grow`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from railcorr import growth as gr
+from railcorr import passage as psg
+from railcorr import roughness as rough
+from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
+
+__all__ = ["Variant", "run", "cached_run", "variants_of", "COLUMNS"]
+
+#: Columns of a sweep table, in order.
+COLUMNS = ["parameter", "value", "unit", "label", "wavelength_m", "band_mm",
+           "initial_db", "level_db", "spread_db", "growth_db",
+           "growth_spread_db", "n_realisations"]
+_NUMERIC = ["value", "wavelength_m", "initial_db", "level_db", "spread_db",
+            "growth_db", "growth_spread_db", "n_realisations"]
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One case of a sweep.
+
+    Attributes
+    ----------
+    parameter : str
+        What the sweep varies (e.g. ``"pad stiffness"``).
+    value : float
+        Its value, in ``unit`` (the edge unit the reader thinks in).
+    unit : str
+    track : railcorr.params.Track
+    traffic : tuple of railcorr.params.Traffic
+    wear : railcorr.params.Wear
+    label : str
+        Short name for legends; default ``"{parameter} {value} {unit}"``.
+    """
+
+    parameter: str
+    value: float
+    unit: str
+    track: Track
+    traffic: tuple
+    wear: Wear = WEAR
+    label: str = ""
+
+    def __post_init__(self):
+        traffic = self.traffic
+        if isinstance(traffic, Traffic):
+            traffic = (traffic,)
+        object.__setattr__(self, "traffic", tuple(traffic))
+        gr._check(self.traffic, 1, 1, 1.0)
+        if not isinstance(self.track, Track):
+            raise ValueError("Variant.track must be a railcorr.params.Track, "
+                             f"got {type(self.track).__name__}")
+        if not isinstance(self.wear, Wear):
+            raise ValueError("Variant.wear must be a railcorr.params.Wear, "
+                             f"got {type(self.wear).__name__}")
+        if not np.isfinite(self.value):
+            raise ValueError(f"Variant.value = {self.value!r} must be finite")
+        if not self.label:
+            object.__setattr__(self, "label",
+                               f"{self.parameter} {self.value:g} {self.unit}")
+
+
+def _options(initial, n_realisations, n_steps, years, seed, numerics,
+             contact, n_per_band, lambda_min_m, lambda_max_m):
+    spectrum = rough.initial_spectrum() if initial is None else initial
+    return dict(spectrum=spectrum, n_realisations=n_realisations,
+                n_steps=n_steps, years=years, seed=seed, numerics=numerics,
+                contact=contact, n_per_band=n_per_band,
+                lambda_min_m=lambda_min_m, lambda_max_m=lambda_max_m)
+
+
+def _check_variants(variants):
+    variants = list(variants)
+    if not variants or not all(isinstance(v, Variant) for v in variants):
+        raise ValueError("variants must be a non-empty list of "
+                         "railcorr.sweep.Variant")
+    return variants
+
+
+def run(variants: Sequence[Variant], *, initial: pd.Series | None = None,
+        n_realisations: int = 7, n_steps: int = 1, years: float = 1.0,
+        seed: int = 0, executor="process", progress: bool = True,
+        numerics: psg.Numerics = psg.Numerics(), contact: Contact = CONTACT,
+        n_per_band: int = rough.DEFAULT_N_PER_BAND,
+        lambda_min_m: float = 0.010, lambda_max_m: float = 0.100
+        ) -> pd.DataFrame:
+    """Grow every variant from the same initial profiles; a tidy table.
+
+    Parameters
+    ----------
+    variants : sequence of Variant
+    initial, n_realisations, n_steps, years, seed, numerics, contact,
+    n_per_band, lambda_min_m, lambda_max_m
+        As in :func:`railcorr.growth.grow` (realisation ``i`` of every
+        variant uses the seed ``seed + i``).
+    executor : {"process", "serial"} or concurrent.futures.Executor
+        Where the realisations of all variants run.
+    progress : bool
+        One progress bar over all realisations.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`COLUMNS`: per variant and band, ``initial_db`` and
+        ``level_db`` (energy means over the realisations, dB re 1 um),
+        ``spread_db`` (standard deviation of the realisations' final
+        levels), ``growth_db = level_db - initial_db`` over the run and
+        ``growth_spread_db``, the standard deviation over the realisations
+        of each realisation's own growth (its error bar: the realisations
+        share their initial profiles across variants).
+    """
+    variants = _check_variants(variants)
+    o = _options(initial, n_realisations, n_steps, years, seed, numerics,
+                 contact, n_per_band, lambda_min_m, lambda_max_m)
+    jobs, owner = [], []
+    for k, v in enumerate(variants):
+        gr._check(v.traffic, n_realisations, n_steps, years)
+        js = gr._jobs(v.track, list(v.traffic), o["spectrum"],
+                      n_realisations, n_steps, years, seed, numerics,
+                      contact, v.wear, n_per_band, lambda_min_m,
+                      lambda_max_m)
+        jobs += js
+        owner += [k] * len(js)
+    tracks = list(dict.fromkeys(v.track for v in variants))
+    results = gr.run_jobs(jobs, executor, progress, tracks, numerics,
+                          desc="variants x realisations")
+    frames = []
+    for k, v in enumerate(variants):
+        mine = [r for r, o_ in zip(results, owner) if o_ == k]
+        frames.append(_rows(k, v, mine))
+    return pd.concat(frames, ignore_index=True)[COLUMNS]
+
+
+def _rows(k, v, results):
+    stack = np.stack([r[0].to_numpy() for r in results])   # (real, band, step)
+    idx = results[0][0].index
+    energy = 10 * np.log10(np.mean(10 ** (stack / 10), axis=0))
+    own_growth = stack[:, :, -1] - stack[:, :, 0]
+    n = stack.shape[0]
+    ddof = 1 if n > 1 else 0
+    return pd.DataFrame({
+        "parameter": v.parameter, "value": float(v.value), "unit": v.unit,
+        "label": v.label, "wavelength_m": np.asarray(idx, float),
+        "band_mm": rough.nominal_mm(idx),
+        "initial_db": energy[:, 0], "level_db": energy[:, -1],
+        "spread_db": stack[:, :, -1].std(axis=0, ddof=ddof),
+        "growth_db": energy[:, -1] - energy[:, 0],
+        "growth_spread_db": own_growth.std(axis=0, ddof=ddof),
+        "n_realisations": n})
+
+
+def _record(variants, o):
+    return {"variants": [
+        {"parameter": v.parameter, "value": float(v.value), "unit": v.unit,
+         "label": v.label,
+         "run": gr.parameter_record(v.track, list(v.traffic), o["spectrum"],
+                                    o["n_realisations"], o["n_steps"],
+                                    o["years"], o["seed"], o["numerics"],
+                                    o["contact"], v.wear, o["n_per_band"],
+                                    o["lambda_min_m"], o["lambda_max_m"])}
+        for v in variants]}
+
+
+def cached_run(name: str, variants: Sequence[Variant], directory=None,
+               **kwargs) -> tuple[pd.DataFrame, dict, bool]:
+    """:func:`run`, its table cached under ``data/results/``.
+
+    The cache is ``name.csv`` (the numeric columns) with a JSON sidecar of
+    every variant's parameters, their hash and the railcorr version; it is
+    used only when the hash matches and the CSV reads back whole, otherwise
+    the sweep runs and both files are rewritten atomically
+    (:func:`railcorr.growth.cached_table`).
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        As :func:`run`.
+    meta : dict
+    reused : bool
+    """
+    variants = _check_variants(variants)
+    keys = ("initial", "n_realisations", "n_steps", "years", "seed",
+            "numerics", "contact", "n_per_band", "lambda_min_m",
+            "lambda_max_m")
+    defaults = dict(initial=None, n_realisations=7, n_steps=1, years=1.0,
+                    seed=0, numerics=psg.Numerics(), contact=CONTACT,
+                    n_per_band=rough.DEFAULT_N_PER_BAND, lambda_min_m=0.010,
+                    lambda_max_m=0.100)
+    o = _options(**{k: kwargs.get(k, defaults[k]) for k in keys})
+
+    def compute():
+        t = run(variants, **kwargs)
+        out = t[_NUMERIC].copy()
+        out.insert(0, "variant", np.repeat(np.arange(len(variants)),
+                                           len(t) // len(variants)))
+        return out
+
+    table, meta, reused = gr.cached_table(name, _record(variants, o),
+                                          compute, directory)
+    return _expand(table, variants), meta, reused
+
+
+def _expand(table, variants):
+    """Re-attach the text columns of a cached sweep table."""
+    t = table.reset_index(drop=True).copy()
+    k = t.pop("variant").astype(int).to_numpy()
+    for col in ("parameter", "unit", "label"):
+        t[col] = [getattr(variants[i], col) for i in k]
+    t["band_mm"] = rough.nominal_mm(t["wavelength_m"])
+    t["wavelength_m"] = [rough.band_centre(w) for w in t["wavelength_m"]]
+    for col in _NUMERIC:
+        t[col] = t[col].astype(int if col == "n_realisations" else float)
+    return t[COLUMNS]
+
+
+def variants_of(table: pd.DataFrame) -> list:
+    """The variant labels of a sweep table, in order."""
+    return list(dict.fromkeys(table["label"]))
+
