@@ -28,7 +28,8 @@ from railcorr import passage as psg
 from railcorr import roughness as rough
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
 
-__all__ = ["Variant", "run", "cached_run", "variants_of", "COLUMNS"]
+__all__ = ["Variant", "run", "cached_run", "read_cached", "variants_of",
+           "band_group", "reduction", "COLUMNS"]
 
 #: Columns of a sweep table, in order.
 COLUMNS = ["parameter", "value", "unit", "label", "wavelength_m", "band_mm",
@@ -240,3 +241,92 @@ def variants_of(table: pd.DataFrame) -> list:
     """The variant labels of a sweep table, in order."""
     return list(dict.fromkeys(table["label"]))
 
+
+
+def read_cached(name: str, directory=None) -> pd.DataFrame | None:
+    """A committed sweep table, without recomputing (``None`` if absent).
+
+    For a notebook in quick mode to show the full-fidelity result beside
+    its small live case; the text columns come from the sidecar.
+    """
+    import json
+    from pathlib import Path
+
+    directory = gr.RESULTS_DIR if directory is None else Path(directory)
+    try:
+        meta = json.loads((directory / f"{name}.json").read_text())
+        table = pd.read_csv(directory / f"{name}.csv", index_col=0)
+        recs = meta["parameters"]["variants"]
+        if list(table.shape) != meta.get("shape"):
+            return None
+        labels = [_Label(**{k: r[k] for k in ("parameter", "unit", "label")})
+                  for r in recs]
+        return _expand(table, labels)
+    except (OSError, ValueError, KeyError, TypeError, IndexError,
+            json.JSONDecodeError, pd.errors.ParserError):
+        return None
+
+
+@dataclass(frozen=True)
+class _Label:
+    parameter: str
+    unit: str
+    label: str
+
+
+def band_group(table: pd.DataFrame, bands_mm=(25.0, 31.5, 40.0)
+               ) -> pd.DataFrame:
+    """Growth averaged over a group of bands, per variant, with its error.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A sweep table (:func:`run`).
+    bands_mm : sequence of float
+        Nominal band labels (default the 25-40 mm bands, where the paper's
+        corrugation grows).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: variant label (in sweep order); columns ``parameter``,
+        ``value``, ``unit``, ``growth_db`` (mean of the bands' growth),
+        ``sem_db`` (its standard error from the realisations:
+        ``sqrt(sum(s_i^2 / n)) / n_bands``, bands taken as independent).
+    """
+    sel = table[np.isin(np.round(table["band_mm"], 3),
+                        np.round(np.asarray(bands_mm, float), 3))]
+    if sel.empty:
+        raise ValueError(f"bands_mm = {tuple(bands_mm)!r} are not bands of "
+                         "the sweep table (see its band_mm column)")
+    rows = []
+    for label in variants_of(sel):
+        g = sel[sel["label"] == label]
+        n = float(g["n_realisations"].iloc[0])
+        rows.append({"label": label, "parameter": g["parameter"].iloc[0],
+                     "value": g["value"].iloc[0], "unit": g["unit"].iloc[0],
+                     "growth_db": g["growth_db"].mean(),
+                     "sem_db": float(np.sqrt(np.sum(g["growth_spread_db"] ** 2
+                                                    / n)) / len(g))})
+    return pd.DataFrame(rows).set_index("label")
+
+
+def reduction(table: pd.DataFrame, baseline: str = "baseline",
+              bands_mm=(25.0, 31.5, 40.0)) -> pd.DataFrame:
+    """Each variant's reduction of growth in a band group vs the baseline.
+
+    Returns :func:`band_group` with two more columns: ``reduction_db``
+    (baseline growth minus the variant's; positive = less growth) and
+    ``uncertainty_db``, ``sqrt(sem_base^2 + sem_variant^2)`` -- conservative,
+    since the variants share their initial profiles and their errors are
+    positively correlated.
+    """
+    g = band_group(table, bands_mm)
+    if baseline not in g.index:
+        raise ValueError(f"baseline = {baseline!r} is not a variant label; "
+                         f"labels: {list(g.index)}")
+    b = g.loc[baseline]
+    g["reduction_db"] = b["growth_db"] - g["growth_db"]
+    g["uncertainty_db"] = np.sqrt(b["sem_db"] ** 2 + g["sem_db"] ** 2)
+    g.loc[baseline, "uncertainty_db"] = 0.0
+    return g

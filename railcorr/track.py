@@ -27,6 +27,16 @@ Geometry and conventions
   ``+x``): where the rail dips ahead (``dw/dx > 0``) the top of the section
   leans forward.  The rail-head surface velocity used for the creepage
   (MODEL.md Sect. 9) is therefore ``u_s_dot = +rail.head_height * psi_dot``.
+* **Irregular track** (``track.sleeper_spacings``, e.g. from
+  :func:`railcorr.remedies.random_spacing`): sleeper ``j + 1`` sits
+  ``sleeper_spacings[j]`` after sleeper ``j`` (the first still at
+  ``spacing / 2``); each bay between two sleepers has ``elements_per_bay``
+  equal elements and each end half-bay half as many, so a node sits on
+  every sleeper and midway between sleepers.  With all distances equal to
+  ``spacing`` this is the regular mesh, to rounding.
+* **Rail damping**: the paper's rail is undamped; ``rail.loss_factor``
+  adds stiffness-proportional damping ``C_e = (eta / omega_ref) K_e`` to
+  every rail element (see :mod:`railcorr.remedies`).
 * Time dependence ``exp(i omega t)``: the dynamic stiffness is
   ``K + i omega C - omega^2 M``; receptance = displacement / force (m/N),
   mobility = ``i omega`` x receptance (m/(N s)).
@@ -55,14 +65,15 @@ DOF ordering: rail DOFs node by node ``(w_i, psi_i)``, each sleeper DOF
 inserted after the rail node nearest to it, constrained DOFs removed.  This
 keeps ``M``, ``C``, ``K`` banded (half-bandwidth 4 with point pads).
 
-Frequency response: the model is ``n_bays`` identical cells running from
+Frequency response (regular track): the model is ``n_bays`` identical cells running from
 midspan to midspan with a sleeper (and its whole pad) in the middle.  Per
 frequency, the interior of one cell is condensed exactly onto its two
 midspan nodes (a small banded solve), the chain of cells is solved for the
 midspan nodes, and the cells holding the force and response points are
 recovered -- all vectorised over frequency.  A pivoted banded LU of the full
 model (LAPACK ``zgbsv``) is kept as the reference (``method="lapack"``)
-and as the fall-back wherever a pivot of the unpivoted elimination is small.
+and as the fall-back wherever a pivot of the unpivoted elimination is small;
+an irregular track, whose bays differ, always takes it.
 
 References
 ----------
