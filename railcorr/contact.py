@@ -31,8 +31,12 @@ The contact model of the paper's section on train-track interaction
 
 Conventions
 -----------
-* Creepage ``gamma_x = (Omega R - v - u_s')/v`` is positive in traction
-  (the wheel surface runs faster than the rail surface; MODEL.md section 9).
+* Creepage ``gamma_x = (Omega R - v + u_s')/v`` is positive in traction
+  (the wheel surface runs faster than the rail surface; MODEL.md section
+  9), with ``u_s'`` the velocity of the rail-head surface **in the direction
+  of travel** (``+h psi_dot``, :mod:`railcorr.track`): wheel material moves
+  at ``v - Omega R``, rail material at ``u_s'``, and a locked wheel on a rail
+  whose surface moves forward at ``v`` does not slip.
 * The creep force ``F`` returned by :func:`creep_force` is the longitudinal
   force that the **rail exerts on the wheel**, positive **in the direction
   of travel**.  It has the sign of the creepage: positive (driving) for
@@ -1233,7 +1237,7 @@ def creep_force(creepage, normal_force, a, b, contact: Contact, c11=None):
     Parameters
     ----------
     creepage : float or array_like, -
-        Longitudinal creepage ``gamma = (Omega R - v - u_s')/v``, positive in
+        Longitudinal creepage ``gamma = (Omega R - v + u_s')/v``, positive in
         traction (wheel surface faster than rail surface).
     normal_force : float or array_like, N
         Normal force; N <= 0 is no contact (force 0).

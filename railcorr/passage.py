@@ -58,7 +58,6 @@ References
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 import time
@@ -87,7 +86,7 @@ except ImportError:  # pragma: no cover
 
 __all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
            "startup_transient",
-           "evaluation_window", "contact_period"]
+           "evaluation_window", "contact_period", "element_flexibility"]
 
 
 # --------------------------------------------------------------------------
@@ -533,7 +532,7 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
         x=x, x_load=x_load, speed=speed, dt=numerics.dt,
         dofs=np.ascontiguousarray(dofs),
         nw=np.ascontiguousarray(nw), npsi=np.ascontiguousarray(npsi),
-        g_el=(_element_flexibility(model, x_load) if numerics.enrich_elements
+        g_el=(element_flexibility(model, x_load) if numerics.enrich_elements
               else np.zeros(x.size)),
         a_grid=a_grid, r_tab=r_tab, r1_tab=r1_tab, r2_tab=r2_tab,
         k0=k0, dk=dk, tab_alpha=ta, tab_beta=tb, tab_ch=tch, tab_c11=tc11,
@@ -627,8 +626,12 @@ def _element_flexibility_table(rail, le, n=401):
     return g
 
 
-def _element_flexibility(model, x):
+def element_flexibility(model, x):
     """In-element flexibility at wheel positions ``x``, m/N.
+
+    What the FE interpolation misses under a point load between two nodes
+    (:func:`_element_flexibility_table`), interpolated from a 401-point
+    table per element length.
 
     One table per distinct element length (one on a regular track).
     """

@@ -14,7 +14,6 @@ reuses every valid cache.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 from pathlib import Path
 

@@ -772,7 +772,6 @@ def _assemble(track: Track, nb: int, end: str):
     """Global K, C, M (full DOF numbering) and the constrained DOFs."""
     node_x, sleeper_x = _geometry(track, nb)
     n_node = node_x.size
-    n_el = n_node - 1
     lengths = np.diff(node_x)
 
     # DOF numbering, sleepers interleaved after their nearest rail node
