@@ -1,0 +1,168 @@
+"""The Voilà page of notebook 07 in a real (headless) browser.
+
+A person's path through the page: it opens with the linear prediction of
+Table 1; softer pads change the figure and the numbers; an impossible
+number of passages is marked next to its box and the page goes on working
+once it is fixed; the save link holds the settings shown.  Screenshots go
+to the test's tmp_path; the last one also to data/figures/dashboard.png
+(the README's picture of the page).
+
+Run with ``python -m pytest tests/browser`` (see conftest.py).
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import re
+import shutil
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+pytestmark = pytest.mark.browser
+
+RENDER_S = 50.0      # first render: kernel start + one linear prediction
+UPDATE_S = 30.0      # one change: one linear prediction and a redraw
+
+
+def _wait(driver, condition, timeout, what):
+    from selenium.common.exceptions import WebDriverException
+
+    deadline = time.monotonic() + timeout
+    last = None
+    while time.monotonic() < deadline:
+        try:
+            value = condition(driver)
+        except WebDriverException as exc:   # element not there (yet)
+            last = exc
+            value = None
+        if value:
+            return value
+        time.sleep(0.2)
+    pytest.fail(f"timed out after {timeout:g} s waiting for {what} "
+                f"({last!r})")
+
+
+def _text(driver, css):
+    from selenium.webdriver.common.by import By
+
+    els = driver.find_elements(By.CSS_SELECTOR, css)
+    return els[0].text if els else ""
+
+
+def _numbers(text):
+    return [float(v) for v in re.findall(r"[-+]?\d+(?:\.\d+)?", text)]
+
+
+def _set_readout(driver, field, value):
+    """Type a value into a slider's editable readout (as a person would)."""
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    readout = driver.find_element(
+        By.CSS_SELECTOR, f".railcorr-{field} .widget-readout")
+    readout.click()
+    readout.send_keys(Keys.CONTROL, "a")
+    readout.send_keys(str(value), Keys.ENTER)
+
+
+def _set_text(driver, field, value):
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    box = driver.find_element(By.CSS_SELECTOR, f".railcorr-{field} input")
+    box.click()
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys(str(value), Keys.ENTER)
+
+
+def _figure(driver):
+    from selenium.webdriver.common.by import By
+
+    img = driver.find_element(By.CSS_SELECTOR, "img.railcorr-figure")
+    return img.get_attribute("src"), img.screenshot_as_png
+
+
+def _screenshot(driver, path, css=None):
+    """The whole page (or one element of it) into a PNG file."""
+    from selenium.webdriver.common.by import By
+
+    height = driver.execute_script(
+        "return Math.max(...Array.from(document.querySelectorAll('*'))"
+        ".map(e => e.scrollHeight))")
+    driver.set_window_size(1400, min(max(int(height) + 60, 900), 4000))
+    time.sleep(0.3)                         # let the layout settle
+    if css is None:
+        driver.save_screenshot(str(path))
+    else:
+        driver.find_element(By.CSS_SELECTOR, css).screenshot(str(path))
+
+
+def test_page_reacts_to_controls_and_survives_bad_input(voila_url, driver,
+                                                        tmp_path):
+    t0 = time.monotonic()
+    driver.get(voila_url)
+    summary0 = _wait(driver, lambda d: "Fastest growth" in _text(
+        d, ".railcorr-summary") and _text(d, ".railcorr-summary"),
+        RENDER_S, "the first prediction")
+    render_s = time.monotonic() - t0
+    src0, png0 = _wait(driver, lambda d: _figure(d)[0] and _figure(d),
+                       10, "the figure")
+    assert _text(driver, ".railcorr-status") == ""
+    _screenshot(driver, tmp_path / "01_opened.png")
+
+    # softer pads: the figure and the numbers change
+    _set_readout(driver, "pad_stiffness_MN_per_m", 200)
+    summary1 = _wait(driver, lambda d: (t := _text(d, ".railcorr-summary"))
+                     != summary0 and "Fastest growth" in t and t,
+                     UPDATE_S, "the prediction for 200 MN/m pads")
+    assert _numbers(summary1) != _numbers(summary0)
+    src1, png1 = _wait(driver, lambda d: (f := _figure(d))[0] != src0 and f,
+                       UPDATE_S, "the new figure")
+    assert png1 != png0
+    _screenshot(driver, tmp_path / "02_soft_pads.png")
+
+    # an impossible number of passages: marked, nothing recomputed ...
+    _set_text(driver, "passages_per_year", -5)
+    err = _wait(driver, lambda d: _text(
+        d, ".railcorr-error-passages_per_year"), UPDATE_S,
+        "the message next to the passages box")
+    assert "passages per year = -5" in err and "outside" in err
+    assert "Not recomputed" in _text(driver, ".railcorr-status")
+    _screenshot(driver, tmp_path / "03_invalid.png")
+
+    # ... and the page goes on working once it is fixed
+    _set_text(driver, "passages_per_year", 100000)
+    _wait(driver, lambda d: _text(d, ".railcorr-error-passages_per_year")
+          == "" and _text(d, ".railcorr-status") == "", UPDATE_S,
+          "the message to go")
+    _set_readout(driver, "speed_kmh", 100)
+    summary2 = _wait(driver, lambda d: (t := _text(d, ".railcorr-summary"))
+                     not in (summary1, "") and "Fastest growth" in t and t,
+                     UPDATE_S, "the prediction at 100 km/h")
+    assert _numbers(summary2) != _numbers(summary1)
+    _wait(driver, lambda d: _figure(d)[0] != src1, UPDATE_S,
+          "the figure at 100 km/h")
+
+    # the save link holds what the page shows
+    from selenium.webdriver.common.by import By
+
+    href = driver.find_element(By.CSS_SELECTOR, ".railcorr-download a"
+                               ).get_attribute("href")
+    saved = json.loads(base64.b64decode(href.split(",", 1)[1]))
+    assert saved["pad_stiffness_MN_per_m"] == 200
+    assert saved["speed_kmh"] == 100
+    assert saved["passages_per_year"] == 100000
+
+    _screenshot(driver, tmp_path / "04_page.png")
+    final = tmp_path / "dashboard.png"
+    _screenshot(driver, final, css=".railcorr-dashboard")
+    figures = ROOT / "data" / "figures"
+    if figures.is_dir():
+        shutil.copyfile(final, figures / "dashboard.png")
+    print(f"first render {render_s:.1f} s; whole test "
+          f"{time.monotonic() - t0:.1f} s; screenshots in {tmp_path}")
