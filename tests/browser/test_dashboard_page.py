@@ -4,8 +4,8 @@ A person's path through the page: it opens with the linear prediction of
 Table 1; softer pads change the figure and the numbers; an impossible
 number of passages is marked next to its box and the page goes on working
 once it is fixed; the save link holds the settings shown.  Screenshots go
-to the test's tmp_path; the last one also to data/figures/dashboard.png
-(the README's picture of the page).
+to the test's tmp_path; with ``RAILCORR_UPDATE_SCREENSHOT=1`` the last one
+also to data/figures/dashboard.png (the README's picture of the page).
 
 Run with ``python -m pytest tests/browser`` (see conftest.py).
 """
@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import base64
 import json
+import os
 import re
 import shutil
 import time
@@ -161,8 +162,9 @@ def test_page_reacts_to_controls_and_survives_bad_input(voila_url, driver,
     _screenshot(driver, tmp_path / "04_page.png")
     final = tmp_path / "dashboard.png"
     _screenshot(driver, final, css=".railcorr-dashboard")
-    figures = ROOT / "data" / "figures"
-    if figures.is_dir():
-        shutil.copyfile(final, figures / "dashboard.png")
+    if os.environ.get("RAILCORR_UPDATE_SCREENSHOT", "0") == "1":
+        # refresh the README's picture only when asked: a test run leaves
+        # the working copy as it found it
+        shutil.copyfile(final, ROOT / "data" / "figures" / "dashboard.png")
     print(f"first render {render_s:.1f} s; whole test "
           f"{time.monotonic() - t0:.1f} s; screenshots in {tmp_path}")
