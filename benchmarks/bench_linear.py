@@ -22,17 +22,13 @@ import numpy as np
 from railcorr import linear as lin
 from railcorr import params
 
+import _timing  # benchmarks/_timing.py
+
 
 def best_of(fn, repeat: int, clear: bool = False) -> float:
-    """Shortest wall-clock time of ``repeat`` calls, s."""
-    times = []
-    for _ in range(repeat):
-        if clear:
-            lin._MEMO.clear()
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+    """Shortest wall-clock time of ``repeat`` calls, s (``clear``: cold,
+    the linear model's receptance memo emptied before each call)."""
+    return _timing.best_of(fn, repeat, before=lin._MEMO.clear if clear else None)
 
 
 def main(argv=None) -> int:

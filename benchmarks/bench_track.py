@@ -12,21 +12,14 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import time
 
 import numpy as np
 
 from railcorr import params, track
 
+from _timing import best_of  # benchmarks/_timing.py
 
-def best_of(fn, repeat: int) -> float:
-    """Shortest wall-clock time of ``repeat`` calls, s."""
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+
 
 
 def main(argv=None) -> int:
