@@ -54,6 +54,21 @@ def test_explore_computes_the_live_growth_and_the_cached_column():
     np.testing.assert_allclose(out.iloc[:, 1], out.iloc[:, 2], atol=1e-9)
 
 
+def test_preview_is_the_linear_model_and_refuses_nothing_it_cannot_do():
+    out = wrem.preview("pads", 100.0, draw=False)
+    assert list(out.columns) == ["baseline", "pad 100 MN/m"]
+    assert np.isfinite(out.to_numpy()).all()
+    # the softest pad grows less than the stiff one where the paper's
+    # corrugation grows (notebook 05 finds the same in the time domain)
+    band = out.loc[[25.0, 31.5, 40.0]]
+    assert band["pad 100 MN/m"].mean() < band["baseline"].mean()
+    # the baseline magnitude previews the baseline itself
+    same = wrem.preview("rail_damping", 0.0, draw=False)
+    np.testing.assert_allclose(same.iloc[:, 0], same.iloc[:, 1], atol=1e-12)
+    # a profile-dependent wear coefficient is outside the linear model
+    assert wrem.preview("white_etching_layer", 2.0, draw=False) is None
+
+
 def test_explorer_follows_the_remedy_headless():
     ui = wrem.explorer()
     menu, slider = ui.children[0], ui.children[1]

@@ -1,12 +1,17 @@
 """Explorer of notebook 05: choose a remedy and its magnitude.
 
-:func:`explore` is the plain function: it builds the variant
-(:func:`railcorr.remedies.variant`), draws its receptance beside the
-baseline's and grows both with small (quick) numerics through
-:func:`railcorr.sweep.run`; where a committed full-fidelity sweep holds the
-same remedy at the same magnitude, its growth is drawn too.
-:func:`explorer` wraps it in :func:`ipywidgets.interact` with
-``continuous_update=False`` (one computation per release of the slider).
+Two plain functions, which the widget only calls:
+
+* :func:`preview` -- at once, on every release of the slider: the
+  receptance of the variant's track beside the baseline's and the growth
+  per year of both from the linear model (:func:`railcorr.linear.growth_rate`,
+  milliseconds, on the full 50-bay track).  The white etching layer is
+  outside the linear model (its wear coefficient depends on the profile);
+  its preview shows the receptance only.
+* :func:`explore` -- on the button: both grown for a year in the time
+  domain with small (quick) numerics through :func:`railcorr.sweep.run`;
+  where a committed full-fidelity sweep holds the same remedy at the same
+  magnitude, its growth is drawn too.
 """
 
 from __future__ import annotations
@@ -19,15 +24,75 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from railcorr import params, passage, remedies, sweep
+from railcorr import linear, params, passage, remedies, sweep
+from railcorr import roughness as rough
 from railcorr.plotting import remedies as prem
+from railcorr.plotting.roughness import band_axis
 
-__all__ = ["QUICK_TRACK", "QUICK_NUMERICS", "explore", "explorer"]
+__all__ = ["QUICK_TRACK", "QUICK_NUMERICS", "preview", "explore", "explorer"]
 
 #: The explorer's live case: a 20-bay model, 4 evaluated bays.
 QUICK_TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
 QUICK_NUMERICS = passage.Numerics(evaluated_bays=4)
 _FREQS = np.linspace(50.0, 2500.0, 981)
+
+
+def preview(remedy: str = "pads", magnitude: float = 300.0,
+            track: params.Track = params.SILENT_TRACK,
+            traffic: params.Traffic = params.PASSENGER_TRAFFIC, draw=True):
+    """Receptance and linear-model growth per year, variant vs baseline.
+
+    Parameters
+    ----------
+    remedy, magnitude
+        As :func:`railcorr.remedies.variant`.
+    track, traffic
+        The baseline (default the full Table 1 track: the linear model
+        costs milliseconds).
+    draw : bool
+        Draw the figure (False: only compute, for tests).
+
+    Returns
+    -------
+    pandas.DataFrame or None
+        Growth per year (dB) per nominal band of the baseline and the
+        variant; ``None`` for a remedy outside the linear model (the white
+        etching layer).
+    """
+    var = remedies.variant(remedy, magnitude, track, traffic)
+    base = remedies.variant(remedy, remedies.MAGNITUDES[remedy][3], track,
+                            traffic)
+    table = None
+    if var.wear.peak_resistance_ratio == 1.0:
+        cols = {}
+        for label, v in (("baseline", base), (var.label, var)):
+            g = linear.growth_rate(v.track, list(v.traffic))
+            cols[label] = g["growth_db_per_year"].to_numpy()
+        table = pd.DataFrame(cols, index=pd.Index(
+            rough.nominal_mm(np.asarray(g.index, float)), name="band, mm"))
+    if draw:
+        fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
+        base_named = dataclasses.replace(base, label="baseline")
+        prem.plot_receptances(prem.receptance_table([base_named, var],
+                                                    _FREQS),
+                              ax=axes[0], title="receptance")
+        if table is None:
+            axes[1].text(0.5, 0.5, "outside the linear model:\n"
+                         "press 'grow one year' (time domain)",
+                         ha="center", va="center", transform=axes[1].transAxes)
+            axes[1].set_axis_off()
+        else:
+            wl = np.asarray(g.index, float) * 1e3
+            for label in table.columns:
+                axes[1].plot(wl, table[label].to_numpy(), "o-",
+                             lw=2.2 if label == "baseline" else 1.2,
+                             label=label)
+            band_axis(axes[1], g.index, ylabel="growth, dB/year")
+            axes[1].axhline(0.0, color="k", lw=0.6)
+            axes[1].legend(fontsize=7)
+            axes[1].set_title("linear model, one year (instant)")
+        plt.show()
+    return table
 
 
 def explore(remedy: str = "pads", magnitude: float = 300.0,
@@ -90,11 +155,12 @@ def explore(remedy: str = "pads", magnitude: float = 300.0,
 
 
 def explorer(cached: Mapping[str, pd.DataFrame] | None = None, **kwargs):
-    """:func:`explore` behind a remedy menu, a magnitude slider and a button.
+    """A remedy menu and a magnitude slider: :func:`preview` at once,
+    :func:`explore` on the button.
 
     The slider's range and value follow the chosen remedy
-    (:data:`railcorr.remedies.MAGNITUDES`: its typical magnitude); a live
-    growth takes seconds, so it runs when the button is pressed.
+    (:data:`railcorr.remedies.MAGNITUDES`: its typical magnitude); a
+    time-domain year takes seconds, so it runs when the button is pressed.
     """
     first = "pads"
     name, unit, (lo, hi, step), _, typical = remedies.MAGNITUDES[first]
@@ -117,10 +183,17 @@ def explorer(cached: Mapping[str, pd.DataFrame] | None = None, **kwargs):
 
     remedy.observe(follow, names="value")
 
+    live = widgets.interactive_output(
+        lambda remedy, magnitude: preview(remedy, magnitude),
+        {"remedy": remedy, "magnitude": mag})
+
     def show(remedy, magnitude):
         table = explore(remedy, magnitude, cached=cached, **kwargs)
         print(table.round(2).to_string())
 
-    return widgets.interactive(show, {"manual": True,
+    grow = widgets.interactive(show, {"manual": True,
                                       "manual_name": "grow one year"},
                                remedy=remedy, magnitude=mag)
+    # the menu and the slider are shown once, above the instant preview
+    grow.children = grow.children[2:]
+    return widgets.VBox([remedy, mag, live, grow])
