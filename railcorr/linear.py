@@ -274,12 +274,21 @@ def _check_freqs(freqs_hz) -> np.ndarray:
     return f
 
 
+def _whole(name, value, lo, hi, alternative=""):
+    """``value`` as an int in ``[lo, hi]``, or a ValueError naming ``name``."""
+    try:
+        ok = (not isinstance(value, bool) and int(value) == value
+              and lo <= value <= hi)
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise ValueError(f"{name} = {value!r} must be {alternative}a whole "
+                         f"number in [{lo}, {hi}]")
+    return int(value)
+
+
 def _check_positions(n_positions) -> int:
-    if isinstance(n_positions, bool) or int(n_positions) != n_positions \
-            or not 1 <= n_positions <= 64:
-        raise ValueError(f"n_positions = {n_positions!r} must be a whole "
-                         "number in [1, 64]")
-    return int(n_positions)
+    return _whole("n_positions", n_positions, 1, 64)
 
 
 def bay_positions(track: Track, n_positions: int = 8):
@@ -320,6 +329,50 @@ def _upper_bands(model):
 
 
 @_njit
+def _invert_pivot(pr, pi, k0, c0, m0, omega, w2, rmin, ivr, ivi):
+    """``iv = 1 / pivot`` per frequency (real and imaginary parts apart);
+    lowers ``rmin`` to the squared ``|pivot| / |diagonal|`` where smaller."""
+    for f in range(pr.shape[0]):
+        mag2 = pr[f] * pr[f] + pi[f] * pi[f]
+        sc = k0 + omega[f] * c0 + w2[f] * m0
+        r = mag2 / (sc * sc) if sc > 0 else np.inf
+        if r < rmin[f]:
+            rmin[f] = r
+        d = 1.0 / mag2
+        ivr[f] = pr[f] * d
+        ivi[f] = -pi[f] * d
+
+
+@_njit
+def _times(xr, xi, ivr, ivi, lar, lai):
+    """The elimination multiplier ``l = x * iv`` per frequency."""
+    for f in range(xr.shape[0]):
+        lar[f] = xr[f] * ivr[f] - xi[f] * ivi[f]
+        lai[f] = xr[f] * ivi[f] + xi[f] * ivr[f]
+
+
+@_njit
+def _load_row(Ku, Cu, Mu, j, omega, w2, outr, outi):
+    """Row ``j`` of ``K + i w C - w^2 M`` (upper band), zero beyond the end."""
+    n, kb = Ku.shape
+    for p in range(kb):
+        k_ = Ku[j, p] if j < n else 0.0
+        c_ = Cu[j, p] if j < n else 0.0
+        m_ = Mu[j, p] if j < n else 0.0
+        for f in range(omega.shape[0]):
+            outr[p, f] = k_ - w2[f] * m_
+            outi[p, f] = omega[f] * c_
+
+
+@_njit
+def _subtract(lar, lai, yr, yi, outr, outi):
+    """``out -= l * y`` per frequency (complex, parts apart)."""
+    for f in range(lar.shape[0]):
+        outr[f] -= lar[f] * yr[f] - lai[f] * yi[f]
+        outi[f] -= lar[f] * yi[f] + lai[f] * yr[f]
+
+
+@_njit
 def _eliminate(Ku, Cu, Mu, omega, n_elim, rr, ri, rmin):
     """Eliminate DOFs 0 .. n_elim-1 of ``K + i w C - w^2 M`` along the band.
 
@@ -335,56 +388,26 @@ def _eliminate(Ku, Cu, Mu, omega, n_elim, rr, ri, rmin):
     nf = omega.shape[0]
     w2 = omega * omega
     for a in range(kb):
-        for p in range(kb):
-            k_ = Ku[a, p] if a < n else 0.0
-            c_ = Cu[a, p] if a < n else 0.0
-            m_ = Mu[a, p] if a < n else 0.0
-            for f in range(nf):
-                rr[a, p, f] = k_ - w2[f] * m_
-                ri[a, p, f] = omega[f] * c_
+        _load_row(Ku, Cu, Mu, a, omega, w2, rr[a], ri[a])
     ivr = np.empty(nf)
     ivi = np.empty(nf)
     lar = np.empty(nf)
     lai = np.empty(nf)
     s = 0                          # ring slot of row i (i % kb, kept apart)
     for i in range(n_elim):
-        k0, c0, m0 = abs(Ku[i, 0]), abs(Cu[i, 0]), abs(Mu[i, 0])
-        for f in range(nf):
-            pr = rr[s, 0, f]
-            pi = ri[s, 0, f]
-            mag2 = pr * pr + pi * pi
-            sc = k0 + omega[f] * c0 + w2[f] * m0
-            r = mag2 / (sc * sc) if sc > 0 else np.inf
-            if r < rmin[f]:
-                rmin[f] = r
-            d = 1.0 / mag2
-            ivr[f] = pr * d
-            ivi[f] = -pi * d
+        _invert_pivot(rr[s, 0], ri[s, 0], abs(Ku[i, 0]), abs(Cu[i, 0]),
+                      abs(Mu[i, 0]), omega, w2, rmin, ivr, ivi)
         for a in range(1, kb):
             if i + a >= n:
                 break
             t = s + a
             if t >= kb:
                 t -= kb
-            for f in range(nf):
-                xr = rr[s, a, f]
-                xi = ri[s, a, f]
-                lar[f] = xr * ivr[f] - xi * ivi[f]
-                lai[f] = xr * ivi[f] + xi * ivr[f]
+            _times(rr[s, a], ri[s, a], ivr, ivi, lar, lai)
             for b in range(a, kb):
-                for f in range(nf):
-                    yr = rr[s, b, f]
-                    yi = ri[s, b, f]
-                    rr[t, b - a, f] -= lar[f] * yr - lai[f] * yi
-                    ri[t, b - a, f] -= lar[f] * yi + lai[f] * yr
-        j = i + kb
-        for p in range(kb):
-            k_ = Ku[j, p] if j < n else 0.0
-            c_ = Cu[j, p] if j < n else 0.0
-            m_ = Mu[j, p] if j < n else 0.0
-            for f in range(nf):
-                rr[s, p, f] = k_ - w2[f] * m_
-                ri[s, p, f] = omega[f] * c_
+                _subtract(lar, lai, rr[s, b], ri[s, b], rr[t, b - a],
+                          ri[t, b - a])
+        _load_row(Ku, Cu, Mu, i + kb, omega, w2, rr[s], ri[s])
         s += 1
         if s == kb:
             s = 0
@@ -449,39 +472,20 @@ def _window_kernel(Ku, Cu, Mu, Kr, Cr, Mr, omega, lo, hi, Bw):
     lar = np.empty(nf)
     lai = np.empty(nf)
     for i in range(m):
-        k0, c0, m0 = abs(Ku[lo + i, 0]), abs(Cu[lo + i, 0]), abs(Mu[lo + i, 0])
-        for f in range(nf):
-            pr = Wr[i, 0, f]
-            pi = Wi[i, 0, f]
-            mag2 = pr * pr + pi * pi
-            sc = k0 + omega[f] * c0 + w2[f] * m0
-            r = mag2 / (sc * sc) if sc > 0 else np.inf
-            if r < rmin[f]:
-                rmin[f] = r
-            d = 1.0 / mag2
-            ivr[f] = pr * d
-            ivi[f] = -pi * d
+        _invert_pivot(Wr[i, 0], Wi[i, 0], abs(Ku[lo + i, 0]),
+                      abs(Cu[lo + i, 0]), abs(Mu[lo + i, 0]), omega, w2,
+                      rmin, ivr, ivi)
         for a in range(1, kb):
             if i + a >= m:
                 break
-            for f in range(nf):
-                xr = Wr[i, a, f]
-                xi = Wi[i, a, f]
-                lar[f] = xr * ivr[f] - xi * ivi[f]
-                lai[f] = xr * ivi[f] + xi * ivr[f]
+            _times(Wr[i, a], Wi[i, a], ivr, ivi, lar, lai)
             for b in range(a, kb):
                 if i + b < m:
-                    for f in range(nf):
-                        yr = Wr[i, b, f]
-                        yi = Wi[i, b, f]
-                        Wr[i + a, b - a, f] -= lar[f] * yr - lai[f] * yi
-                        Wi[i + a, b - a, f] -= lar[f] * yi + lai[f] * yr
+                    _subtract(lar, lai, Wr[i, b], Wi[i, b], Wr[i + a, b - a],
+                              Wi[i + a, b - a])
             for c in range(nr):
-                for f in range(nf):
-                    yr = Xr[i, c, f]
-                    yi = Xi[i, c, f]
-                    Xr[i + a, c, f] -= lar[f] * yr - lai[f] * yi
-                    Xi[i + a, c, f] -= lar[f] * yi + lai[f] * yr
+                _subtract(lar, lai, Xr[i, c], Xi[i, c], Xr[i + a, c],
+                          Xi[i + a, c])
     for i in range(m - 1, -1, -1):
         for f in range(nf):
             pr = Wr[i, 0, f]
@@ -808,11 +812,8 @@ def _check_numerics(numerics):
 def _check_harmonics(harmonics):
     if harmonics is None:
         return None
-    if isinstance(harmonics, bool) or int(harmonics) != harmonics \
-            or not 0 <= harmonics <= 12:
-        raise ValueError(f"harmonics = {harmonics!r} must be None (frozen "
-                         "positions) or a whole number in [0, 12]")
-    return int(harmonics)
+    return _whole("harmonics", harmonics, 0, 12,
+                  alternative="None (frozen positions) or ")
 
 
 def _averaging_factor(omega, numerics):
@@ -1198,11 +1199,7 @@ def _band_nodes(centres, n_points):
 
 
 def _check_points(n_points) -> int:
-    if isinstance(n_points, bool) or int(n_points) != n_points \
-            or not 1 <= n_points <= 256:
-        raise ValueError(f"n_points = {n_points!r} must be a whole number in "
-                         "[1, 256]")
-    return int(n_points)
+    return _whole("n_points", n_points, 1, 256)
 
 
 def _band_index(kappa, centres):
