@@ -1019,6 +1019,21 @@ def _transfer_at(track, wheelset, speed, k, op, contact, wear, n_positions,
                   contact), rec
 
 
+def _transfer_case(track, wheelset, speed_kmh, contact, wear,
+                   traction_force, n_positions, numerics, wavelengths_m):
+    """Validate one case and solve it at the wavelengths asked for.
+
+    Returns ``(speed, wavelengths, solution, receptances)``.
+    """
+    speed, n_positions, numerics, op = _case(
+        track, wheelset, speed_kmh, contact, wear, traction_force,
+        n_positions, numerics)
+    wl = _check_wavelengths(wavelengths_m)
+    sol, rec = _transfer_at(track, wheelset, speed, 2.0 * np.pi / wl, op,
+                            contact, wear, n_positions, numerics)
+    return speed, wl, sol, rec
+
+
 def _db(x):
     with np.errstate(divide="ignore"):
         return 10.0 * np.log10(x)
@@ -1086,12 +1101,9 @@ def wear_transfer(track: Track, wheelset: Wheelset, speed_kmh: float, *,
     track, positions and frequencies: a second call at the same speed costs
     about a millisecond.
     """
-    speed, n_positions, numerics, op = _case(
+    speed, wl, sol, _ = _transfer_case(
         track, wheelset, speed_kmh, contact, wear, traction_force,
-        n_positions, numerics)
-    wl = _check_wavelengths(wavelengths_m)
-    sol, _ = _transfer_at(track, wheelset, speed, 2.0 * np.pi / wl, op,
-                          contact, wear, n_positions, numerics)
+        n_positions, numerics, wavelengths_m)
     W = sol["W"]
     mean = W.mean(axis=1)
     mag = np.abs(W)
@@ -1131,12 +1143,9 @@ def transfer_by_position(track: Track, wheelset: Wheelset, speed_kmh: float,
         Index ``wavelength_m``; columns the positions' distance from the
         centre sleeper (``position_m``, m).
     """
-    speed, n_positions, numerics, op = _case(
+    speed, wl, sol, rec = _transfer_case(
         track, wheelset, speed_kmh, contact, wear, traction_force,
-        n_positions, numerics)
-    wl = _check_wavelengths(wavelengths_m)
-    sol, rec = _transfer_at(track, wheelset, speed, 2.0 * np.pi / wl, op,
-                            contact, wear, n_positions, numerics)
+        n_positions, numerics, wavelengths_m)
     if quantity in sol["terms"]:
         data = sol["terms"][quantity]
     elif quantity in ("W", "N", "F", "gamma", "filtered"):
@@ -1169,12 +1178,9 @@ def transfer_terms(track: Track, wheelset: Wheelset, speed_kmh: float, *,
         ``total_db`` (of ``W``, = ``energy_db`` of :func:`wear_transfer`).
         The terms interfere, so their energies do not add up to the total.
     """
-    speed, n_positions, numerics, op = _case(
+    speed, wl, sol, _ = _transfer_case(
         track, wheelset, speed_kmh, contact, wear, traction_force,
-        n_positions, numerics)
-    wl = _check_wavelengths(wavelengths_m)
-    sol, _ = _transfer_at(track, wheelset, speed, 2.0 * np.pi / wl, op,
-                          contact, wear, n_positions, numerics)
+        n_positions, numerics, wavelengths_m)
     out = {f"{key}_db": _db(np.mean(np.abs(val) ** 2, axis=1))
            for key, val in sol["terms"].items()}
     out["total_db"] = _db(np.mean(np.abs(sol["W"]) ** 2, axis=1))
