@@ -46,7 +46,8 @@ from railcorr import wear as wr
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
-           "cached_table", "cached_grow", "read_cached_grow", "RESULTS_DIR"]
+           "cached_table", "cached_grow", "read_cached_grow", "energy_mean",
+           "RESULTS_DIR"]
 
 RESULTS_DIR = Path(__file__).resolve().parent.parent / "data" / "results"
 
@@ -290,13 +291,23 @@ def run_jobs(jobs, executor="process", progress=True, tracks=(),
             own.shutdown()
 
 
+def energy_mean(levels_db, axis=0):
+    """Energy average of levels in dB, ``10 log10(mean(10^(L/10)))``.
+
+    The array form of :func:`railcorr.roughness.average_spectra`, over the
+    realisations axis of a (realisation, band, step) stack.
+    """
+    return 10 * np.log10(np.mean(10 ** (np.asarray(levels_db) / 10),
+                                 axis=axis))
+
+
 def _result(results, track, traffic, spectrum, n_realisations, n_steps,
             years, seed, numerics, contact, wear, n_per_band, lambda_min_m,
             lambda_max_m) -> GrowthResult:
     """Assemble the realisations' results into a :class:`GrowthResult`."""
     per_real = [r[0] for r in results]
     stack = np.stack([d.to_numpy() for d in per_real])       # (real, band, step)
-    mean = 10 * np.log10(np.mean(10 ** (stack / 10), axis=0))
+    mean = energy_mean(stack)
     idx = per_real[0].index
     cols = pd.Index(range(int(n_steps) + 1), name="step")
     spectra = pd.DataFrame(mean, index=idx, columns=cols)

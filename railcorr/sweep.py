@@ -158,7 +158,7 @@ def run(variants: Sequence[Variant], *, initial: pd.Series | None = None,
 def _rows(k, v, results):
     stack = np.stack([r[0].to_numpy() for r in results])   # (real, band, step)
     idx = results[0][0].index
-    energy = 10 * np.log10(np.mean(10 ** (stack / 10), axis=0))
+    energy = gr.energy_mean(stack)
     own_growth = stack[:, :, -1] - stack[:, :, 0]
     n = stack.shape[0]
     ddof = 1 if n > 1 else 0
