@@ -17,6 +17,7 @@ the parameters and their hash, like :func:`railcorr.growth.cached_grow`.
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -203,14 +204,10 @@ def cached_run(name: str, variants: Sequence[Variant], directory=None,
     reused : bool
     """
     variants = _check_variants(variants)
-    keys = ("initial", "n_realisations", "n_steps", "years", "seed",
-            "numerics", "contact", "n_per_band", "lambda_min_m",
-            "lambda_max_m")
-    defaults = dict(initial=None, n_realisations=7, n_steps=1, years=1.0,
-                    seed=0, numerics=psg.Numerics(), contact=CONTACT,
-                    n_per_band=rough.DEFAULT_N_PER_BAND, lambda_min_m=0.010,
-                    lambda_max_m=0.100)
-    o = _options(**{k: kwargs.get(k, defaults[k]) for k in keys})
+    # the run's options as run() will see them (its own defaults)
+    defaults = inspect.signature(run).parameters
+    o = _options(**{k: kwargs.get(k, defaults[k].default)
+                    for k in inspect.signature(_options).parameters})
 
     def compute():
         t = run(variants, **kwargs)
@@ -221,15 +218,16 @@ def cached_run(name: str, variants: Sequence[Variant], directory=None,
 
     table, meta, reused = gr.cached_table(name, _record(variants, o),
                                           compute, directory)
-    return _expand(table, variants), meta, reused
+    return _expand(table, meta["parameters"]["variants"]), meta, reused
 
 
-def _expand(table, variants):
-    """Re-attach the text columns of a cached sweep table."""
+def _expand(table, records):
+    """Re-attach the text columns of a cached sweep table from the
+    variants' records in its sidecar."""
     t = table.reset_index(drop=True).copy()
     k = t.pop("variant").astype(int).to_numpy()
     for col in ("parameter", "unit", "label"):
-        t[col] = [getattr(variants[i], col) for i in k]
+        t[col] = [records[i][col] for i in k]
     t["band_mm"] = rough.nominal_mm(t["wavelength_m"])
     t["wavelength_m"] = [rough.band_centre(w) for w in t["wavelength_m"]]
     for col in _NUMERIC:
@@ -256,22 +254,12 @@ def read_cached(name: str, directory=None) -> pd.DataFrame | None:
     try:
         meta = json.loads((directory / f"{name}.json").read_text())
         table = pd.read_csv(directory / f"{name}.csv", index_col=0)
-        recs = meta["parameters"]["variants"]
         if list(table.shape) != meta.get("shape"):
             return None
-        labels = [_Label(**{k: r[k] for k in ("parameter", "unit", "label")})
-                  for r in recs]
-        return _expand(table, labels)
+        return _expand(table, meta["parameters"]["variants"])
     except (OSError, ValueError, KeyError, TypeError, IndexError,
             json.JSONDecodeError, pd.errors.ParserError):
         return None
-
-
-@dataclass(frozen=True)
-class _Label:
-    parameter: str
-    unit: str
-    label: str
 
 
 def band_group(table: pd.DataFrame, bands_mm=(25.0, 31.5, 40.0)
