@@ -37,6 +37,15 @@ QUICK_NUMERICS = passage.Numerics(evaluated_bays=4)
 _FREQS = np.linspace(50.0, 2500.0, 981)
 
 
+def _pair(remedy, magnitude, track, traffic):
+    """The baseline (the track, traffic and wear as given) and the variant."""
+    var = remedies.variant(remedy, magnitude, track, traffic)
+    base = sweep.Variant(var.parameter, remedies.MAGNITUDES[remedy][3],
+                         var.unit, track, (traffic,), params.WEAR,
+                         label="baseline")
+    return base, var
+
+
 def preview(remedy: str = "pads", magnitude: float = 300.0,
             track: params.Track = params.SILENT_TRACK,
             traffic: params.Traffic = params.PASSENGER_TRAFFIC, draw=True):
@@ -59,9 +68,7 @@ def preview(remedy: str = "pads", magnitude: float = 300.0,
         variant; ``None`` for a remedy outside the linear model (the white
         etching layer).
     """
-    var = remedies.variant(remedy, magnitude, track, traffic)
-    base = remedies.variant(remedy, remedies.MAGNITUDES[remedy][3], track,
-                            traffic)
+    base, var = _pair(remedy, magnitude, track, traffic)
     table = None
     if var.wear.peak_resistance_ratio == 1.0:
         cols = {}
@@ -72,9 +79,7 @@ def preview(remedy: str = "pads", magnitude: float = 300.0,
             rough.nominal_mm(np.asarray(g.index, float)), name="band, mm"))
     if draw:
         fig, axes = plt.subplots(1, 2, figsize=(12, 3.8))
-        base_named = dataclasses.replace(base, label="baseline")
-        prem.plot_receptances(prem.receptance_table([base_named, var],
-                                                    _FREQS),
+        prem.plot_receptances(prem.receptance_table([base, var], _FREQS),
                               ax=axes[0], title="receptance")
         if table is None:
             axes[1].text(0.5, 0.5, "outside the linear model:\n"
@@ -125,10 +130,7 @@ def explore(remedy: str = "pads", magnitude: float = 300.0,
         and the variant (live), plus ``"<variant> (full fidelity)"`` when a
         cached sweep has it.
     """
-    var = remedies.variant(remedy, magnitude, track, traffic)
-    base = sweep.Variant(var.parameter, remedies.MAGNITUDES[remedy][3],
-                         var.unit, track, (traffic,), params.WEAR,
-                         label="baseline")
+    base, var = _pair(remedy, magnitude, track, traffic)
     live = sweep.run([base, var], n_realisations=n_realisations,
                      numerics=numerics, executor="serial", progress=False)
     out = prem.growth_table(live, bands_mm=tuple(sorted(set(live["band_mm"]))))
