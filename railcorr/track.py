@@ -813,18 +813,12 @@ def _assemble(track: Track, nb: int, end: str):
     c = np.repeat(edofs[:, None, :], 4, axis=1)
     add(r, c, Ke, beta * Ke if beta else 0.0, Me)
 
-    # pads (rail <-> sleeper), sleepers and ballast.  On a regular track
-    # every sleeper sits at the same place relative to the mesh, so the
-    # pad's coupling pattern is computed once (for sleeper 0) and shifted by
-    # whole bays; on an irregular one it is computed for each sleeper.
+    # pads (rail <-> sleeper), sleepers and ballast: each pad's coupling
+    # pattern from the shape functions at its sleeper
     kp, cp = track.pad.stiffness, track.pad.damping
     epb = int(track.elements_per_bay)
-    if track.regular or nb != track.n_bays:
-        nodes, kinds, nn, nvec = _pad_pattern(track, node_x, sleeper_x[0])
-        pats = [(nodes + j * epb, kinds, nn, nvec) for j in range(nb)]
-    else:
-        pats = [_pad_pattern(track, node_x, xs) for xs in sleeper_x]
-    for j, (pn, kinds, nn, nvec) in enumerate(pats):
+    for j, xs in enumerate(sleeper_x):
+        pn, kinds, nn, nvec = _pad_pattern(track, node_x, xs)
         d = np.where(kinds == 0, full_w[pn], full_psi[pn])
         rr = np.broadcast_to(d[:, None], (d.size, d.size))
         add(rr, rr.T, kp * nn, cp * nn, 0.0)
