@@ -1,7 +1,7 @@
 """Wheel-rail contact: 3D Hertz, Kalker's creep coefficient, saturation.
 
 The contact model of the paper's section on train-track interaction
-(MODEL.md sections 3 and 9):
+(docs/model.md sections 3 and 9):
 
 * **Normal contact** -- Hertz's elliptical point contact, solved exactly with
   complete elliptic integrals (Carlson's R_F and R_D,
@@ -32,7 +32,7 @@ The contact model of the paper's section on train-track interaction
 Conventions
 -----------
 * Creepage ``gamma_x = (Omega R - v + u_s')/v`` is positive in traction
-  (the wheel surface runs faster than the rail surface; MODEL.md section
+  (the wheel surface runs faster than the rail surface; docs/model.md section
   9), with ``u_s'`` the velocity of the rail-head surface **in the direction
   of travel** (``+h psi_dot``, :mod:`railcorr.track`): wheel material moves
   at ``v - Omega R``, rail material at ``u_s'``, and a locked wheel on a rail
@@ -267,7 +267,7 @@ def floor_curvature(curvature, floor: float):
     """Floor the along-rail curvature sum, reporting where it was floored.
 
     Where a roughness trough is sharper than the wheel (r'' >= 1/R) Hertz
-    theory does not apply; MODEL.md section 9 floors the curvature at a small
+    theory does not apply; docs/model.md section 9 floors the curvature at a small
     positive value and asks that the events be counted, never silent.
 
     Parameters
@@ -562,7 +562,7 @@ def hertz(normal_force, wheel_radius: float, contact: Contact,
 
     References
     ----------
-    Johnson (1985), section 4.2; MODEL.md section 3.
+    Johnson (1985), section 4.2; docs/model.md section 3.
     """
     kx = curvature_sum_along(wheel_radius, roughness_curvature)
     return hertz_curvatures(normal_force, kx, curvature_sum_across(contact),
@@ -598,7 +598,7 @@ def force_from_approach(approach, wheel_radius: float, contact: Contact,
     Parameters
     ----------
     approach : float or array_like, m
-        Contact compression (MODEL.md section 9: w_wheel - w_rail + r);
+        Contact compression (docs/model.md section 9: w_wheel - w_rail + r);
         <= 0 is loss of contact (N = 0).
     wheel_radius : float, m
         Wheel rolling radius.
@@ -933,7 +933,7 @@ C11_POISSON = np.array([0.0, 0.25, 0.5])
 C11_RATIO = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0])
 #: Kalker (1990) Table E.3, C11 for a <= b: rows nu = 0, 0.25, 0.5; columns
 #: a/b = 0.1 ... 1.0.  As tabulated in CONTACT ``src/m_hertz.f90``
-#: (subroutine ``linrol``), checked against REFERENCE_DATA.md.
+#: (subroutine ``linrol``), checked against docs/reference_data.md.
 C11_A_LE_B = np.array([
     [2.51, 2.59, 2.68, 2.78, 2.88, 2.98, 3.09, 3.19, 3.29, 3.40],
     [3.31, 3.37, 3.44, 3.53, 3.62, 3.72, 3.81, 3.91, 4.01, 4.12],
@@ -1272,7 +1272,7 @@ def creep_force(creepage, normal_force, a, b, contact: Contact, c11=None):
 
     References
     ----------
-    Kalker (1990) Table E.3; Shen, Hedrick & Elkins (1983); MODEL.md
+    Kalker (1990) Table E.3; Shen, Hedrick & Elkins (1983); docs/model.md
     section 3.
     """
     return creep_force_and_derivative(creepage, normal_force, a, b, contact,

@@ -1,4 +1,4 @@
-"""Roughness growth over many passages (paper Sect. 7, MODEL.md Sect. 6).
+"""Roughness growth over many passages (paper Sect. 7, docs/model.md Sect. 6).
 
 The paper's scheme, for each of ``n_realisations`` random-phase profiles
 of the initial spectrum:

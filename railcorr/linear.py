@@ -178,7 +178,7 @@ References
    Contact Mechanics and Wear of Rail/Wheel Systems II, Kingston RI, 1986.
 .. [2] K. Hempelmann, K. Knothe, "An extended linear model for the
    prediction of short pitch corrugation", Wear 191 (1996) 161-169.
-.. [3] The paper, Sects. 4, 6 (Eq. 8); MODEL.md Sects. 3, 5, 9;
+.. [3] The paper, Sects. 4, 6 (Eq. 8); docs/model.md Sects. 3, 5, 9;
    :mod:`railcorr.passage` for every sign and convention.
 """
 

@@ -15,7 +15,7 @@ allowed range.
 References
 ----------
 Paper: "Numerical prediction of rail roughness growth on tangent railway
-tracks", Table 1 (track and train properties); MODEL.md sections 1-5 and 9 for
+tracks", Table 1 (track and train properties); docs/model.md sections 1-5 and 9 for
 the values the paper leaves open.
 """
 
@@ -98,7 +98,7 @@ class Rail(_Validated):
 
     ``head_height`` is the height of the top of the rail head above the
     neutral axis; it turns the cross-section rotation into the longitudinal
-    velocity of the running surface (MODEL.md section 9).
+    velocity of the running surface (docs/model.md section 9).
     """
 
     name: str = "UIC54"
@@ -406,7 +406,7 @@ class Traffic(_Validated):
 
 
 # --------------------------------------------------------------------------
-# Presets: the paper's Table 1 (and MODEL.md for what Table 1 leaves open)
+# Presets: the paper's Table 1 (and docs/model.md for what Table 1 leaves open)
 # --------------------------------------------------------------------------
 
 #: UIC54 (54E1) as in Table 1 of the paper.  Table 1's EI (4.5 MN m^2) sits
@@ -423,7 +423,7 @@ _A_RATIO = 76.70 / 69.77
 _M_RATIO = 60.21 / 54.77
 
 #: UIC60 (60E1): Table 1's UIC54 values scaled by the EN 13674-1 catalogue
-#: ratios 60E1/54E1 (MODEL.md section 9), so that the comparison with UIC54
+#: ratios 60E1/54E1 (docs/model.md section 9), so that the comparison with UIC54
 #: isolates the change of section.  Head top above the neutral axis
 #: I / W_head = 3038.3 cm^4 / 333.6 cm^3 = 91.1 mm.
 UIC60 = Rail(
@@ -440,7 +440,7 @@ SILENT_TRACK_SLEEPER = Sleeper()
 SILENT_TRACK_BALLAST = Ballast()
 
 #: The Amersfoort-Baarn track of Table 1: UIC54 on stiff FC9 pads and
-#: bi-bloc concrete sleepers (244 kg read as the mass per rail seat, MODEL.md
+#: bi-bloc concrete sleepers (244 kg read as the mass per rail seat, docs/model.md
 #: section 9), 50 bays, clamped ends, point pads.
 SILENT_TRACK = Track(rail=UIC54, pad=SILENT_TRACK_PAD,
                      sleeper=SILENT_TRACK_SLEEPER,
@@ -456,7 +456,7 @@ ICM3_PASSENGER = Wheelset(
 #:
 #: ASSUMPTIONS: the unsprung mass (2000 kg) and the polar moment of inertia
 #: (200 kg m^2) are not legible in the source; both are assumed values
-#: (MODEL.md section 2).  Notebook 03 shows how sensitive the results are.
+#: (docs/model.md section 2).  Notebook 03 shows how sensitive the results are.
 LOCO1700_FREIGHT = Wheelset(
     name="Loco 1700 freight", unsprung_mass=2000.0, polar_inertia=200.0,
     wheel_radius=1.20 / 2, axle_load=200e3, traction_per_wheel=3000.0,
@@ -465,7 +465,7 @@ LOCO1700_FREIGHT = Wheelset(
                 "in the source)")
 
 #: Contact defaults: E = 210 GPa, nu = 0.3, mu = 0.40, rail crown 0.30 m,
-#: flat wheel tread (MODEL.md section 3).
+#: flat wheel tread (docs/model.md section 3).
 CONTACT = Contact()
 
 #: The paper's tuned wear coefficient, Cw = 2.5e-9 kg/(N m), rho = 7800.

@@ -52,7 +52,7 @@ References
 .. [2] A. Igeland, Proc. IMechE F 210 (1996) 11-20; J.C.O. Nielsen and
    A. Igeland, J. Sound Vib. 187 (1995) 825-839 (moving-mass model, modal
    superposition with complex modes).
-.. [3] MODEL.md Sects. 3, 5 and 9 (conventions filled in where the paper is
+.. [3] docs/model.md Sects. 3, 5 and 9 (conventions filled in where the paper is
    silent).
 """
 
@@ -95,7 +95,7 @@ __all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
 
 @dataclass(frozen=True)
 class Numerics:
-    """Numerical settings of a passage (defaults: MODEL.md / the paper).
+    """Numerical settings of a passage (defaults: docs/model.md / the paper).
 
     Parameters
     ----------
@@ -125,7 +125,7 @@ class Numerics:
         :func:`_element_flexibility_table`).
     rail_surface_velocity : bool
         Include the rail-head surface velocity ``h psi_dot`` in the
-        creepage and the reaction moment on the rail (MODEL.md 9: on).
+        creepage and the reaction moment on the rail (docs/model.md 9: on).
     wear_offset : {"carter", "none"} or float
         Offset of the wear centre from the contact centre
         (:func:`railcorr.wear.wear_offset`).

@@ -16,7 +16,7 @@ behind each one is stated here, once:
   :func:`with_rail`): regular track, the Table 1 supports unchanged.
 * **Random sleeper spacing** (:func:`random_spacing`): the distances between
   consecutive sleepers drawn independently and uniformly from
-  ``spacing +- scatter`` (MODEL.md Sect. 9; the paper: 60 +- 3.5 cm), from a
+  ``spacing +- scatter`` (docs/model.md Sect. 9; the paper: 60 +- 3.5 cm), from a
   seed.
 * **Rail damping** (:func:`with_rail_damping`): stiffness-proportional
   damping of the rail beam, ``C_rail = (eta / omega_ref) K_rail``, an

@@ -25,14 +25,14 @@ Conventions
   ISO 3095 tables.  The nominal labels (..., 31.5, 25, 20, ... mm) are for
   display only (:func:`nominal_mm`).
 - Roughness ``r`` is in m, positive = rail surface higher (a bump), x along
-  the rail in the direction of travel (MODEL.md section 9).  Micrometres
+  the rail in the direction of travel (docs/model.md section 9).  Micrometres
   appear only in the CSV files and in names (``roughness_um``).
 
 References
 ----------
 Paper: "Numerical prediction of rail roughness growth on tangent railway
 tracks", section 5, Eqs. (1)-(5).  EN 15610:2019 (rail roughness
-measurement: band definition, L/4 record-length rule).  MODEL.md sections 3,
+measurement: band definition, L/4 record-length rule).  docs/model.md sections 3,
 4 and 9.
 """
 
@@ -85,7 +85,7 @@ DEFAULT_N_PER_BAND = 20
 GRID_TOLERANCE = 1e-3
 
 # EN 15610 / IEC 61260 base-10 band system: centres 10^(n/10) m, edges at
-# centre * 10^(-+1/20).  (MODEL.md section 4 writes the edges as 2^(+-1/6);
+# centre * 10^(-+1/20).  (docs/model.md section 4 writes the edges as 2^(+-1/6);
 # the base-10 system of section 9 is used; the two differ by 0.04 %.)
 _HALF_BAND = 10.0 ** (1.0 / 20.0)
 # Preferred numbers (R10 series) for the nominal labels.
@@ -164,7 +164,7 @@ def bands(lambda_min_m: float = 0.010,
     References
     ----------
     EN 15610:2019 (and IEC 61260-1 base-10 system): exact centres
-    10^(n/10), edges at 10^(+-1/20); MODEL.md section 9.
+    10^(n/10), edges at 10^(+-1/20); docs/model.md section 9.
     """
     lo = _check_positive("lambda_min_m", lambda_min_m)
     hi = _check_positive("lambda_max_m", lambda_max_m)
@@ -233,7 +233,7 @@ def min_record_length(lambda_max_m: float) -> float:
 
     References
     ----------
-    EN 15610:2019 (REFERENCE_DATA.md: "a record resolves lambda <= L/4").
+    EN 15610:2019 (docs/reference_data.md: "a record resolves lambda <= L/4").
     """
     upper = bands(lambda_max_m, lambda_max_m)["upper_m"].iloc[0]
     return _RECORD_WAVELENGTHS * float(upper)
@@ -403,7 +403,7 @@ def peak_to_peak_from_band(level_db: float | np.ndarray) -> float | np.ndarray:
 
     2 sqrt(2) times the band rms 10^(L/20) um: the ratio of a sinusoid's
     peak-to-peak to its rms.  A random profile's peak-to-peak over a record
-    is larger; this is the convention of MODEL.md section 9, stated as such
+    is larger; this is the convention of docs/model.md section 9, stated as such
     wherever it is used.
 
     Parameters
@@ -1038,7 +1038,7 @@ def patch_filter(profile: Profile, x_query, a) -> np.ndarray:
 
     References
     ----------
-    MODEL.md section 3 (roughness filtering by the patch, weighted by the
+    docs/model.md section 3 (roughness filtering by the patch, weighted by the
     Hertz pressure); the paper, section 5 ("a filtering of the roughness
     profile ... at each instant of time").
     """
@@ -1145,7 +1145,7 @@ def contact_filter_db(wavelength_m, a) -> np.ndarray:
     References
     ----------
     Fourier transform of the parabolic line load of a Hertz contact (see
-    :func:`patch_filter`); MODEL.md section 3.
+    :func:`patch_filter`); docs/model.md section 3.
     """
     wl = np.asarray(wavelength_m, dtype=float)
     aa = np.asarray(a, dtype=float)
@@ -1341,7 +1341,7 @@ def iso3095_limit() -> pd.Series:
     References
     ----------
     ISO 3095:2013 (limit for the reference track), as tabulated in
-    REFERENCE_DATA.md (agreed by phonometry and NoiseModelling's CNOSSOS-EU
+    docs/reference_data.md (agreed by phonometry and NoiseModelling's CNOSSOS-EU
     2020 data).
     """
     table = pd.read_csv(data_path("iso3095_limit.csv"), comment="#")
@@ -1365,7 +1365,7 @@ def cnossos_contact_filter() -> pd.DataFrame:
     ----------
     CNOSSOS-EU / IMAGINE contact filter for a 920 mm wheel, from the 2-D
     distributed-spring model of Ford & Thompson (2006), as tabulated in
-    REFERENCE_DATA.md (``data/contact_filter_cnossos.csv``).
+    docs/reference_data.md (``data/contact_filter_cnossos.csv``).
     """
     table = pd.read_csv(data_path("contact_filter_cnossos.csv"), comment="#")
     missing = {"wavelength_mm", "wheel_load_kN", "filter_db"} \

@@ -26,7 +26,7 @@ Geometry and conventions
   neutral axis then moves along the rail by ``u = +h * psi`` (positive in
   ``+x``): where the rail dips ahead (``dw/dx > 0``) the top of the section
   leans forward.  The rail-head surface velocity used for the creepage
-  (MODEL.md Sect. 9) is therefore ``u_s_dot = +rail.head_height * psi_dot``.
+  (docs/model.md Sect. 9) is therefore ``u_s_dot = +rail.head_height * psi_dot``.
 * **Irregular track** (``track.sleeper_spacings``, e.g. from
   :func:`railcorr.remedies.random_spacing`): sleeper ``j + 1`` sits
   ``sleeper_spacings[j]`` after sleeper ``j`` (the first still at
@@ -1081,7 +1081,7 @@ def resonances(track: Track, f_min_hz: float = 10.0, f_max_hz: float = 2000.0,
     References
     ----------
     Paper Sect. 4 (first resonance ~70 Hz, second ~1000 Hz, pinned-pinned
-    990 Hz, low receptance near the sleepers ~1200 Hz); MODEL.md Sect. 1.
+    990 Hz, low receptance near the sleepers ~1200 Hz); docs/model.md Sect. 1.
     """
     for name, value in (("f_min_hz", f_min_hz), ("f_max_hz", f_max_hz),
                         ("step_hz", step_hz)):
@@ -1293,7 +1293,7 @@ def paper_comparison(res: Resonances, targets=None):
 
     References
     ----------
-    ``data/paper_targets.csv`` (paper Sect. 4; MODEL.md Sect. 1).
+    ``data/paper_targets.csv`` (paper Sect. 4; docs/model.md Sect. 1).
     """
     import pandas as pd
 

@@ -19,7 +19,7 @@ at :math:`x` after one passage is (Eq. 8)
     \\frac{2a}{v_c}, \\qquad v_c = \\frac{v}{1 - R\\, r''},
 
 with :math:`v_c` the speed of the contact point along the rail over a
-roughness of curvature :math:`r''` (MODEL.md Sect. 9).  Because the power
+roughness of curvature :math:`r''` (docs/model.md Sect. 9).  Because the power
 and the patch change during :math:`\\Delta t`, the paper uses the mean of 20
 evaluations 0.01 ms apart; here that is a centred moving mean over 0.2 ms of
 simulated time whatever the time step.  The wear is put at the centre of the

@@ -1,7 +1,7 @@
 """Physics tests of railcorr.contact: Hertz, Kalker's C11, Shen-Hedrick-Elkins.
 
 References checked: Johnson (1985) sections 3.7 and 4.2 (circular and
-elliptical Hertz contact), Kalker (1990) Table E.3 via REFERENCE_DATA.md,
+elliptical Hertz contact), Kalker (1990) Table E.3 via docs/reference_data.md,
 Shen, Hedrick & Elkins (1983).
 """
 
@@ -76,7 +76,7 @@ def _johnson_ellipse(force, k_small, k_large):
 
 
 def test_default_geometry_ellipse():
-    """Wheel 0.475 m, crown 0.30 m, flat tread, 100 kN (REFERENCE_DATA.md)."""
+    """Wheel 0.475 m, crown 0.30 m, flat tread, 100 kN (docs/reference_data.md)."""
     h = rc.hertz(N0, R, CONTACT)
     assert h.a == pytest.approx(7.3e-3, abs=0.05e-3)
     assert h.b == pytest.approx(5.4e-3, abs=0.07e-3)
@@ -305,7 +305,7 @@ def test_c11_reproduces_table_nodes(row, nu):
 
 
 def test_c11_table_values_match_reference_data():
-    """Spot checks against REFERENCE_DATA.md (Kalker 1990, Table E.3)."""
+    """Spot checks against docs/reference_data.md (Kalker 1990, Table E.3)."""
     assert rc.C11_A_LE_B[0, 0] == 2.51 and rc.C11_A_LE_B[2, 0] == 4.85
     assert rc.C11_A_LE_B[1, 4] == 3.62
     assert rc.C11_A_GT_B[0, 0] == 10.7 and rc.C11_A_GT_B[2, 1] == 8.82

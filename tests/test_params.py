@@ -16,7 +16,7 @@ from railcorr.params import (
 
 def test_silent_track_is_table_1():
     t = SILENT_TRACK
-    # Table 1, in the units of MODEL.md section 1 (rotary inertia in kg m)
+    # Table 1, in the units of docs/model.md section 1 (rotary inertia in kg m)
     assert t.rail.bending_stiffness == 4.5e6
     assert t.rail.shear_stiffness == 224e6
     assert t.rail.mass_per_length == 54.4
@@ -53,7 +53,7 @@ def test_wheelsets_are_table_1():
 
 
 def test_half_wheelset_quantities():
-    # MODEL.md section 9: per wheel m = 900 kg, J = 50 kg m^2, 100 kN,
+    # docs/model.md section 9: per wheel m = 900 kg, J = 50 kg m^2, 100 kN,
     # T = 1500 N x 0.475 m = 712.5 N m
     p = ICM3_PASSENGER
     assert p.wheel_mass == 900.0
@@ -79,7 +79,7 @@ def test_contact_and_wear_defaults():
 
 
 def test_uic60_is_scaled_uic54():
-    # EN 13674-1 catalogue ratios 60E1/54E1 applied to Table 1 (MODEL.md 9)
+    # EN 13674-1 catalogue ratios 60E1/54E1 applied to Table 1 (docs/model.md 9)
     assert UIC60.bending_stiffness / UIC54.bending_stiffness == pytest.approx(
         3038.3 / 2337.9)
     assert UIC60.mass_per_length / UIC54.mass_per_length == pytest.approx(

@@ -74,7 +74,7 @@ def test_analytic_span_timoshenko_990_euler_bernoulli_1255():
     f_eb = track.pinned_pinned_frequency(params.UIC54, 0.60,
                                          theory="euler-bernoulli")
     assert f_t == pytest.approx(990, abs=2)      # the paper's 990 Hz
-    assert f_eb == pytest.approx(1255, abs=1)    # MODEL.md section 1
+    assert f_eb == pytest.approx(1255, abs=1)    # docs/model.md section 1
     # Euler-Bernoulli by hand: (pi/l)^2 sqrt(EI/m) / (2 pi)
     hand = (math.pi / 0.6) ** 2 * math.sqrt(4.5e6 / 54.4) / (2 * math.pi)
     assert f_eb == pytest.approx(hand, rel=1e-12)
@@ -282,7 +282,7 @@ def test_table_1_characteristic_frequencies():
 
 
 def test_sleeper_mass_reading_122_kg():
-    """MODEL.md section 9: 122 kg per seat -> ~82 Hz and ~520 Hz."""
+    """docs/model.md section 9: 122 kg per seat -> ~82 Hz and ~520 Hz."""
     tr = dataclasses.replace(SILENT_TRACK, sleeper=Sleeper(mass=122.0))
     r = track.resonances(tr)
     assert r.first_resonance_hz == pytest.approx(82, abs=3)
