@@ -3,8 +3,10 @@
     python benchmarks/bench_linear.py            # best of 3 repeats
     python benchmarks/bench_linear.py --repeat 5
 
-Targets (issue #8): a whole spectrum for one parameter set in <= 50 ms once
-the track's receptances are computed, and a 100-design sweep in seconds.
+Targets (set when the linear model was specified, for interactive use in
+notebook 06 and the dashboard): a whole spectrum for one parameter set in
+<= 50 ms once the track's receptances are computed, and a 100-design sweep
+in seconds.
 Wall-clock times, best of ``--repeat`` runs, after a warm-up that compiles
 the numba kernels and builds the FE model.  ``cold`` means the memoised
 receptances were cleared first (a new track or speed), ``warm`` that they

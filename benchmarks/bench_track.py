@@ -3,8 +3,8 @@
     python benchmarks/bench_track.py            # best of 3 repeats
     python benchmarks/bench_track.py --repeat 5
 
-The target (issue #3): the direct receptance of the 50-bay model at 2,000
-frequencies in under 2 s.  Times are wall-clock, best of ``--repeat`` runs,
+The target (set when the track model was specified): the direct receptance
+of the 50-bay model at 2,000 frequencies in under 2 s.  Times are wall-clock, best of ``--repeat`` runs,
 after a warm-up call that builds (and caches) the FE model.
 """
 

@@ -95,7 +95,7 @@ __all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
 
 @dataclass(frozen=True)
 class Numerics:
-    """Numerical settings of a passage (defaults: docs/model.md / the paper).
+    """Numerical settings of a passage (defaults: the paper; docs/model.md §9).
 
     Parameters
     ----------
@@ -125,7 +125,7 @@ class Numerics:
         :func:`_element_flexibility_table`).
     rail_surface_velocity : bool
         Include the rail-head surface velocity ``h psi_dot`` in the
-        creepage and the reaction moment on the rail (docs/model.md 9: on).
+        creepage and the reaction moment on the rail (docs/model.md §9: on).
     wear_offset : {"carter", "none"} or float
         Offset of the wear centre from the contact centre
         (:func:`railcorr.wear.wear_offset`).

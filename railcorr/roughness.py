@@ -85,8 +85,8 @@ DEFAULT_N_PER_BAND = 20
 GRID_TOLERANCE = 1e-3
 
 # EN 15610 / IEC 61260 base-10 band system: centres 10^(n/10) m, edges at
-# centre * 10^(-+1/20).  (docs/model.md section 4 writes the edges as 2^(+-1/6);
-# the base-10 system of section 9 is used; the two differ by 0.04 %.)
+# centre * 10^(-+1/20) (docs/model.md section 9).  A base-2 system, edges at
+# centre * 2^(-+1/6), differs from it by 0.04 %.
 _HALF_BAND = 10.0 ** (1.0 / 20.0)
 # Preferred numbers (R10 series) for the nominal labels.
 _R10 = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)

@@ -203,7 +203,7 @@ def test_no_traction_no_first_order_wear():
 
 
 def test_the_rail_surface_velocity_term_sets_the_passenger_peaks():
-    """docs/model.md 9: u_s ties the wear to pinned-pinned; off, long waves win."""
+    """docs/model.md §9: u_s ties the wear to pinned-pinned; off, long waves win."""
     def peak(v, us):
         w = lin.wear_spectrum(params.SILENT_TRACK, PAX, v,
                               numerics=passage.Numerics(

@@ -79,7 +79,7 @@ def test_contact_and_wear_defaults():
 
 
 def test_uic60_is_scaled_uic54():
-    # EN 13674-1 catalogue ratios 60E1/54E1 applied to Table 1 (docs/model.md 9)
+    # EN 13674-1 catalogue ratios 60E1/54E1 applied to Table 1 (docs/model.md §9)
     assert UIC60.bending_stiffness / UIC54.bending_stiffness == pytest.approx(
         3038.3 / 2337.9)
     assert UIC60.mass_per_length / UIC54.mass_per_length == pytest.approx(

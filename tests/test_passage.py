@@ -222,7 +222,7 @@ def test_mesh_passing_artefact_is_small():
 
 def test_without_enrichment_the_artefact_is_large():
     """The artefact the enrichment removes is real: without it the smooth
-    rail shows a line at v/Le (docs/model.md 5: ~2 kN at 481 Hz, 8 el/bay)."""
+    rail shows a line at v/Le (docs/model.md §5: ~2 kN at 481 Hz, 8 el/bay)."""
     nm = dataclasses.replace(SHORT, enrich_elements=False)
     res = passage.simulate(TRACK, WHEEL, _smooth(TRACK), numerics=nm)
     sel = _in_window(res)
