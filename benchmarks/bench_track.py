@@ -15,7 +15,7 @@ import dataclasses
 
 import numpy as np
 
-from railcorr import params, track
+from railcorr import params, remedies, track
 
 from _timing import best_of  # benchmarks/_timing.py
 
@@ -45,6 +45,20 @@ def main(argv=None) -> int:
             t_lap = best_of(lambda: model.frf(f, x, x, method="lapack"), 1)
             print(f"{pad_model:>12} {epb:>6} {model.n_dof:>6} {t_build:8.3f} "
                   f"{t_cond:12.3f} {t_lap:9.3f}")
+    # irregular sleeper spacing, 0.60 +- 0.035 m uniform (seeded): the bays
+    # differ, so nothing can rely on one repeated bay
+    for pad_model in ("point", "distributed"):
+        tr = remedies.random_spacing(
+            dataclasses.replace(params.SILENT_TRACK, pad_model=pad_model),
+            0.035, seed=0)
+        model = track.build(tr)
+        x = [model.centre_sleeper_x]
+        model.frf(f[:4], x, x)
+        t_cond = best_of(lambda: track.receptance(tr, f, "sleeper"),
+                         args.repeat)
+        t_lap = best_of(lambda: model.frf(f, x, x, method="lapack"), 1)
+        print(f"{pad_model + ' irr.':>12} {tr.elements_per_bay:>6} "
+              f"{model.n_dof:>6} {'':>8} {t_cond:12.3f} {t_lap:9.3f}")
     tr = params.SILENT_TRACK
     t_res = best_of(lambda: track.resonances(tr), args.repeat)
     print(f"resonances(SILENT_TRACK): {t_res:.3f} s")
