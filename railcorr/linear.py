@@ -193,8 +193,8 @@ from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
-from scipy.linalg import lapack
 
+from railcorr import _banded
 from railcorr import contact as hz
 from railcorr import params
 from railcorr import passage as psg
@@ -204,22 +204,12 @@ from railcorr import wear as wr
 from railcorr.params import (CONTACT, WEAR, Contact, Track, Traffic, Wear,
                              Wheelset, kmh)
 
-try:
-    import numba
-    _njit = numba.njit(cache=True, fastmath=True)
-except ImportError:  # pragma: no cover
-    def _njit(f):
-        return f
-
 __all__ = ["Receptances", "OperatingPoint", "receptances", "operating_point",
            "bay_positions", "fixed_load_check",
            "wear_transfer", "transfer_by_position", "band_transfer",
            "wear_spectrum", "transfer_terms", "growth_rate", "sweep",
            "time_domain_transfer", "compare_time_domain", "read_comparison",
            "PAPER_CASES", "COMPARISON_NAME", "FULL_COMPARISON"]
-
-_PIVOT_TOL = 1e-10
-
 
 # --------------------------------------------------------------------------
 # Track receptances at the wheel, several positions across a bay
@@ -262,18 +252,6 @@ class Receptances:
     g_el: np.ndarray
 
 
-def _check_freqs(freqs_hz) -> np.ndarray:
-    try:
-        f = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
-    except (TypeError, ValueError):
-        raise ValueError("freqs_hz must be an array of frequencies in Hz, "
-                         "allowed range (0, inf) Hz") from None
-    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f) & (f > 0)):
-        raise ValueError("freqs_hz must be a non-empty 1-D array of finite "
-                         "frequencies in the allowed range (0, inf) Hz")
-    return f
-
-
 def _whole(name, value, lo, hi, alternative=""):
     """``value`` as an int in ``[lo, hi]``, or a ValueError naming ``name``."""
     try:
@@ -311,251 +289,6 @@ def bay_positions(track: Track, n_positions: int = 8):
     return offsets, model.centre_sleeper_x + offsets
 
 
-def _upper_bands(model):
-    """Upper band storage U[i, p] = A[i, i+p] of K, C, M (real)."""
-    n = model.n_dof
-    kl = int(model.bandwidth)
-    out = []
-    for A in (model.K, model.C, model.M):
-        A = A.tocoo()
-        off = A.col - A.row
-        if np.abs(off).max(initial=0) > kl:  # pragma: no cover
-            raise ValueError("matrix wider than the model's bandwidth")
-        U = np.zeros((n, kl + 1))
-        up = off >= 0
-        np.add.at(U, (A.row[up], off[up]), A.data[up])
-        out.append(np.ascontiguousarray(U))
-    return kl, out
-
-
-@_njit
-def _invert_pivot(pr, pi, k0, c0, m0, omega, w2, rmin, ivr, ivi):
-    """``iv = 1 / pivot`` per frequency (real and imaginary parts apart);
-    lowers ``rmin`` to the squared ``|pivot| / |diagonal|`` where smaller."""
-    for f in range(pr.shape[0]):
-        mag2 = pr[f] * pr[f] + pi[f] * pi[f]
-        sc = k0 + omega[f] * c0 + w2[f] * m0
-        r = mag2 / (sc * sc) if sc > 0 else np.inf
-        if r < rmin[f]:
-            rmin[f] = r
-        d = 1.0 / mag2
-        ivr[f] = pr[f] * d
-        ivi[f] = -pi[f] * d
-
-
-@_njit
-def _times(xr, xi, ivr, ivi, lar, lai):
-    """The elimination multiplier ``l = x * iv`` per frequency."""
-    for f in range(xr.shape[0]):
-        lar[f] = xr[f] * ivr[f] - xi[f] * ivi[f]
-        lai[f] = xr[f] * ivi[f] + xi[f] * ivr[f]
-
-
-@_njit
-def _load_row(Ku, Cu, Mu, j, omega, w2, outr, outi):
-    """Row ``j`` of ``K + i w C - w^2 M`` (upper band), zero beyond the end."""
-    n, kb = Ku.shape
-    for p in range(kb):
-        k_ = Ku[j, p] if j < n else 0.0
-        c_ = Cu[j, p] if j < n else 0.0
-        m_ = Mu[j, p] if j < n else 0.0
-        for f in range(omega.shape[0]):
-            outr[p, f] = k_ - w2[f] * m_
-            outi[p, f] = omega[f] * c_
-
-
-@_njit
-def _subtract(lar, lai, yr, yi, outr, outi):
-    """``out -= l * y`` per frequency (complex, parts apart)."""
-    for f in range(lar.shape[0]):
-        outr[f] -= lar[f] * yr[f] - lai[f] * yi[f]
-        outi[f] -= lar[f] * yi[f] + lai[f] * yr[f]
-
-
-@_njit
-def _eliminate(Ku, Cu, Mu, omega, n_elim, rr, ri, rmin):
-    """Eliminate DOFs 0 .. n_elim-1 of ``K + i w C - w^2 M`` along the band.
-
-    Unpivoted symmetric Gaussian elimination (the matrix is complex
-    symmetric), for all frequencies at once (innermost loop: frequency,
-    real and imaginary parts apart, so that it vectorises), keeping only a
-    ring of ``kl + 1`` modified band rows.  On return
-    ``rr/ri[(n_elim + a) % (kl + 1), p, f]`` holds the condensed
-    ``A[n_elim + a, n_elim + a + p]`` at frequency ``f``; ``rmin`` is
-    lowered to the smallest ``|pivot| / |diagonal|`` met.
-    """
-    n, kb = Ku.shape
-    nf = omega.shape[0]
-    w2 = omega * omega
-    for a in range(kb):
-        _load_row(Ku, Cu, Mu, a, omega, w2, rr[a], ri[a])
-    ivr = np.empty(nf)
-    ivi = np.empty(nf)
-    lar = np.empty(nf)
-    lai = np.empty(nf)
-    s = 0                          # ring slot of row i (i % kb, kept apart)
-    for i in range(n_elim):
-        _invert_pivot(rr[s, 0], ri[s, 0], abs(Ku[i, 0]), abs(Cu[i, 0]),
-                      abs(Mu[i, 0]), omega, w2, rmin, ivr, ivi)
-        for a in range(1, kb):
-            if i + a >= n:
-                break
-            t = s + a
-            if t >= kb:
-                t -= kb
-            _times(rr[s, a], ri[s, a], ivr, ivi, lar, lai)
-            for b in range(a, kb):
-                _subtract(lar, lai, rr[s, b], ri[s, b], rr[t, b - a],
-                          ri[t, b - a])
-        _load_row(Ku, Cu, Mu, i + kb, omega, w2, rr[s], ri[s])
-        s += 1
-        if s == kb:
-            s = 0
-
-
-@_njit
-def _window_kernel(Ku, Cu, Mu, Kr, Cr, Mr, omega, lo, hi, Bw):
-    """Responses of DOFs lo..hi to loads inside them, all frequencies.
-
-    The DOFs before ``lo`` and after ``hi`` are condensed onto the window
-    exactly (:func:`_eliminate` from each rail end; ``Kr, Cr, Mr`` are the
-    bands of the reversed DOF order), then the window's banded system is
-    solved for the loads ``Bw`` (window rows x loads).  Returns the real
-    and imaginary parts of the responses, (m, n_loads, n_f) each, and the
-    smallest squared pivot ratio per frequency.
-    """
-    n, kb = Ku.shape
-    kl = kb - 1
-    m = hi - lo + 1
-    nr = Bw.shape[1]
-    nf = omega.shape[0]
-    w2 = omega * omega
-    rmin = np.full(nf, np.inf)
-    Wr = np.zeros((m, kb, nf))
-    Wi = np.zeros((m, kb, nf))
-    for r in range(m):
-        for p in range(kb):
-            if r + p < m:
-                for f in range(nf):
-                    Wr[r, p, f] = Ku[lo + r, p] - w2[f] * Mu[lo + r, p]
-                    Wi[r, p, f] = omega[f] * Cu[lo + r, p]
-    rr = np.empty((kb, kb, nf))
-    ri = np.empty((kb, kb, nf))
-    if lo > 0:
-        _eliminate(Ku, Cu, Mu, omega, lo, rr, ri, rmin)
-        for a in range(kl):
-            slot = (lo + a) % kb
-            for p in range(kb):
-                if a + p < m:
-                    for f in range(nf):
-                        Wr[a, p, f] = rr[slot, p, f]
-                        Wi[a, p, f] = ri[slot, p, f]
-    n_right = n - 1 - hi
-    if n_right > 0:
-        _eliminate(Kr, Cr, Mr, omega, n_right, rr, ri, rmin)
-        for a in range(kl):
-            slot = (n_right + a) % kb
-            row = hi - a            # reversed row n_right + a is DOF hi - a
-            for p in range(kb):
-                if row - p >= lo and row - p >= hi - kl + 1:
-                    for f in range(nf):
-                        Wr[row - p - lo, p, f] = rr[slot, p, f]
-                        Wi[row - p - lo, p, f] = ri[slot, p, f]
-    Xr = np.zeros((m, nr, nf))
-    Xi = np.zeros((m, nr, nf))
-    for r in range(m):
-        for c in range(nr):
-            for f in range(nf):
-                Xr[r, c, f] = Bw[r, c]
-    ivr = np.empty(nf)
-    ivi = np.empty(nf)
-    lar = np.empty(nf)
-    lai = np.empty(nf)
-    for i in range(m):
-        _invert_pivot(Wr[i, 0], Wi[i, 0], abs(Ku[lo + i, 0]),
-                      abs(Cu[lo + i, 0]), abs(Mu[lo + i, 0]), omega, w2,
-                      rmin, ivr, ivi)
-        for a in range(1, kb):
-            if i + a >= m:
-                break
-            _times(Wr[i, a], Wi[i, a], ivr, ivi, lar, lai)
-            for b in range(a, kb):
-                if i + b < m:
-                    _subtract(lar, lai, Wr[i, b], Wi[i, b], Wr[i + a, b - a],
-                              Wi[i + a, b - a])
-            for c in range(nr):
-                _subtract(lar, lai, Xr[i, c], Xi[i, c], Xr[i + a, c],
-                          Xi[i + a, c])
-    for i in range(m - 1, -1, -1):
-        for f in range(nf):
-            pr = Wr[i, 0, f]
-            pi = Wi[i, 0, f]
-            d = 1.0 / (pr * pr + pi * pi)
-            ivr[f] = pr * d
-            ivi[f] = -pi * d
-        for c in range(nr):
-            for f in range(nf):
-                ar = Xr[i, c, f]
-                ai = Xi[i, c, f]
-                for a in range(1, kb):
-                    if i + a < m:
-                        ur = Wr[i, a, f]
-                        ui = Wi[i, a, f]
-                        yr = Xr[i + a, c, f]
-                        yi = Xi[i + a, c, f]
-                        ar -= ur * yr - ui * yi
-                        ai -= ur * yi + ui * yr
-                Xr[i, c, f] = ar * ivr[f] - ai * ivi[f]
-                Xi[i, c, f] = ar * ivi[f] + ai * ivr[f]
-    return Xr, Xi, np.sqrt(rmin)
-
-
-def _reverse_bands(U):
-    """Upper band of the matrix with its DOF order reversed."""
-    n, kb = U.shape
-    R = np.zeros_like(U)
-    for p in range(kb):
-        # B[i, i+p] = A[n-1-i-p, n-1-i]
-        i = np.arange(n - p)
-        R[i, p] = U[n - 1 - i - p, p]
-    return np.ascontiguousarray(R)
-
-
-def _solve_window(model, kl, bands, omega, lo, hi, B):
-    """Responses of the DOFs lo..hi to loads ``B`` (non-zero only there).
-
-    Returns ``(u, ratio)``, ``u`` of shape (n_f, hi - lo + 1, n_rhs).
-    """
-    rev = [_reverse_bands(U) for U in bands]
-    Bw = np.ascontiguousarray(B[lo:hi + 1], dtype=float)
-    ur, ui, ratio = _window_kernel(
-        bands[0], bands[1], bands[2], rev[0], rev[1], rev[2],
-        np.ascontiguousarray(omega, dtype=float), int(lo), int(hi), Bw)
-    u = np.moveaxis(ur + 1j * ui, 2, 0)                  # (n_f, m, n_rhs)
-    return u, ratio
-
-
-def _solve_full(model, kl, bands, omega, B):
-    """Pivoted banded LU of the whole model per frequency (the fall-back)."""
-    Ku, Cu, Mu = bands
-    n = model.n_dof
-    out = np.empty((omega.size, n, B.shape[1]), dtype=complex)
-    ab0 = np.zeros((3 * kl + 1, n, 3))
-    for p in range(kl + 1):
-        i = np.arange(n - p)
-        for c, U in enumerate(bands):
-            ab0[2 * kl - p, i + p, c] = U[i, p]      # upper: A[i, i+p]
-            ab0[2 * kl + p, i, c] = U[i, p]          # lower: A[i+p, i]
-    for j, w in enumerate(omega):
-        ab = ab0[..., 0] + 1j * w * ab0[..., 1] - w * w * ab0[..., 2]
-        _, _, u, info = lapack.zgbsv(kl, kl, ab, B.astype(complex))
-        if info != 0:
-            raise np.linalg.LinAlgError(
-                f"track dynamic stiffness singular at {w / 2 / np.pi:g} Hz")
-        out[j] = u
-    return out
-
-
 def receptances(track: Track, freqs_hz, n_positions: int = 8
                 ) -> Receptances:
     """Direct and rotation receptances at ``n_positions`` across a bay.
@@ -583,14 +316,14 @@ def receptances(track: Track, freqs_hz, n_positions: int = 8
     Notes
     -----
     The model outside the centre bay is condensed exactly onto it per
-    frequency (unpivoted symmetric elimination along the band from both
-    rail ends, compiled with numba), then the bay is solved densely for all
-    loads at once.  Where a pivot of the unpivoted elimination is small
-    (relative 1e-10) that frequency is redone with a pivoted banded LU of
-    the whole model.  Cost: ~0.1 ms per frequency for the 50-bay model.
+    frequency, then the bay is solved for all loads at once
+    (:meth:`railcorr.track.TrackModel.solve`: unpivoted symmetric
+    elimination along the band from both rail ends, compiled with numba;
+    a frequency with a small pivot is redone with a pivoted banded LU of
+    the whole model).  Cost: ~0.03 ms per frequency for the 50-bay model.
     """
     n_positions = _check_positions(n_positions)
-    f = _check_freqs(freqs_hz)
+    f = _banded.check_freqs(freqs_hz)
     model = trk.build(track)
     offsets, xs = bay_positions(track, n_positions)
     dofs, nw, npsi = model.rail_shape(xs)
@@ -599,15 +332,11 @@ def receptances(track: Track, freqs_hz, n_positions: int = 8
     for j in range(n_positions):
         np.add.at(B[:, j], dofs[j], nw[j])
         np.add.at(B[:, n_positions + j], dofs[j], npsi[j])
-    kl, bands = _upper_bands(model)
+    kl = model.bandwidth
     valid = dofs[dofs >= 0]
     lo = max(0, int(valid.min()) - kl)
     hi = min(n - 1, int(valid.max()) + kl)
-    omega = 2.0 * np.pi * f
-    u, ratio = _solve_window(model, kl, bands, omega, lo, hi, B)
-    bad = np.flatnonzero(ratio < _PIVOT_TOL)
-    if bad.size:
-        u[bad] = _solve_full(model, kl, bands, omega[bad], B)[:, lo:hi + 1]
+    u = model.solve(2.0 * np.pi * f, B, window=(lo, hi))
     # shape matrices of the outputs on the window rows
     Sw = np.zeros((hi - lo + 1, n_positions))
     Sp = np.zeros_like(Sw)
@@ -1097,7 +826,7 @@ def wear_transfer(track: Track, wheelset: Wheelset, speed_kmh: float, *,
     Notes
     -----
     The receptances at the ``v / lambda`` asked for are computed exactly
-    (~0.1 ms per frequency for the 50-bay model) and memoised per (frozen)
+    (~0.03 ms per frequency for the 50-bay model) and memoised per (frozen)
     track, positions and frequencies: a second call at the same speed costs
     about a millisecond.
     """

@@ -65,15 +65,15 @@ DOF ordering: rail DOFs node by node ``(w_i, psi_i)``, each sleeper DOF
 inserted after the rail node nearest to it, constrained DOFs removed.  This
 keeps ``M``, ``C``, ``K`` banded (half-bandwidth 4 with point pads).
 
-Frequency response (regular track): the model is ``n_bays`` identical cells running from
-midspan to midspan with a sleeper (and its whole pad) in the middle.  Per
-frequency, the interior of one cell is condensed exactly onto its two
-midspan nodes (a small banded solve), the chain of cells is solved for the
-midspan nodes, and the cells holding the force and response points are
-recovered -- all vectorised over frequency.  A pivoted banded LU of the full
-model (LAPACK ``zgbsv``) is kept as the reference (``method="lapack"``)
-and as the fall-back wherever a pivot of the unpivoted elimination is small;
-an irregular track, whose bays differ, always takes it.
+Frequency response (:meth:`TrackModel.frf`, :meth:`TrackModel.solve`): per
+frequency, the model before and after the force and response points is
+condensed exactly onto them (unpivoted symmetric elimination along the band
+from both rail ends, skipping the band's structural zeros, compiled with
+numba and vectorised over frequency), then the rest is solved.  Nothing
+assumes identical bays, so a track with irregular sleeper spacing costs the
+same as a regular one.  A pivoted banded LU of the full model (LAPACK
+``zgbsv``) is kept as the independent reference (``method="lapack"``) and
+as the fall-back wherever a pivot of the unpivoted elimination is small.
 
 References
 ----------
@@ -102,9 +102,10 @@ from typing import Sequence, Union
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.linalg import lapack
 from scipy.sparse.linalg import eigsh
 
+from railcorr import _banded
+from railcorr._banded import check_freqs
 from railcorr.params import Rail, Track
 
 __all__ = [
@@ -237,35 +238,6 @@ def element_matrices(rail: Rail, length: float):
 # --------------------------------------------------------------------------
 
 @dataclass(frozen=True, eq=False)
-class _Cell:
-    """One bay (midspan to midspan, sleeper in the middle) in local DOFs.
-
-    The interior DOFs (rail nodes inside the bay and the sleeper) are
-    condensed out; the boundary DOFs are ``(w, psi)`` at the two midspan
-    nodes.  ``interior_pos`` / ``boundary_pos`` map a local DOF to its
-    position in either set (-1 if not in it).  ``U*`` are the upper-band
-    storages of the interior parts of K, C, M; ``*ib`` and ``*bb`` the
-    interior-boundary and boundary-boundary blocks.
-    """
-
-    epb: int
-    local_w: np.ndarray
-    local_psi: np.ndarray
-    interior_pos: np.ndarray     # local DOF -> position in interior (or -1)
-    boundary_pos: np.ndarray     # local DOF -> position in boundary (or -1)
-    kl: int
-    UK: np.ndarray
-    UC: np.ndarray
-    UM: np.ndarray
-    Kib: np.ndarray
-    Cib: np.ndarray
-    Mib: np.ndarray
-    Kbb: np.ndarray
-    Cbb: np.ndarray
-    Mbb: np.ndarray
-
-
-@dataclass(frozen=True, eq=False)
 class TrackModel:
     """Assembled FE model of a track (build it with :func:`build`).
 
@@ -309,8 +281,7 @@ class TrackModel:
     rail_dofs_psi: np.ndarray
     element_length: float
     bandwidth: int
-    _bands: tuple = dataclasses.field(repr=False)
-    _cell: _Cell = dataclasses.field(repr=False)
+    _bands: _banded.Bands = dataclasses.field(repr=False)
 
     # -- geometry ---------------------------------------------------------
     @property
@@ -453,194 +424,90 @@ class TrackModel:
         x_response, x_force : sequence of {"sleeper", "midspan"} or float, m
             Positions of the response and force points.
         method : {"condensed", "lapack"}
-            ``"condensed"`` (default; a regular track only -- an irregular
-            one always takes ``"lapack"``): every bay's interior is condensed
-            onto its two midspan nodes (all bays are identical, so this is
-            one small banded solve), the chain of bays is solved for the
-            midspan nodes and the bays holding the points are recovered --
-            exact, vectorised over frequency, an order of magnitude faster
-            than the full banded solve.  Where a pivot of
-            this unpivoted elimination is small (relative 1e-8) that
-            frequency is redone with ``"lapack"``: a pivoted banded LU
-            (``zgbsv``) of the full model, one frequency at a time.
+            ``"condensed"`` (default): the model before and after the points
+            is condensed exactly onto them and the rest solved, all
+            frequencies at once (:meth:`solve`); regular and irregular
+            sleeper spacing alike.  ``"lapack"``: the independent
+            reference, a pivoted banded LU (``zgbsv``) of the full model,
+            one frequency at a time.
 
         Returns
         -------
         numpy.ndarray, complex, shape (n_freq, n_response, n_force), m/N
         """
-        f = _check_freqs(freqs_hz)
+        f = check_freqs(freqs_hz)
+        if method not in ("condensed", "lapack"):
+            raise ValueError(f"method = {method!r} is not one of 'condensed', "
+                             "'lapack'")
         xr = np.array([self.position_x(x) for x in x_response], dtype=float)
         xf = np.array([self.position_x(x) for x in x_force], dtype=float)
-        if method == "lapack" or not self.track.regular:
-            # the bays of an irregular track differ: no condensed chain
-            return self._frf_lapack(f, xr, xf)
+        dr, nr, _ = self.rail_shape(xr)
+        df, nf, _ = self.rail_shape(xf)
+        B = np.zeros((self.n_dof, xf.size))
+        for k in range(xf.size):
+            np.add.at(B[:, k], df[k], nf[k])
+        rows = np.unique(dr[dr >= 0])
+        if rows.size == 0:          # every response DOF constrained
+            return np.zeros((f.size, xr.size, xf.size), dtype=complex)
+        u = self.solve(2.0 * np.pi * f, B, rows=rows, method=method)
+        # constrained DOFs (-1) have zero shape values: any row will do
+        at = np.searchsorted(rows, np.maximum(dr, rows[0]))
+        return np.einsum("rk,frkp->frp", nr, u[:, at])
+
+    def solve(self, omega, loads, window=None, rows=None,
+              method: str = "condensed") -> np.ndarray:
+        """Responses ``u`` of ``(K + i omega C - omega^2 M) u = loads``.
+
+        Parameters
+        ----------
+        omega : array_like, rad/s, shape (n_f,)
+            Angular frequencies (> 0).
+        loads : numpy.ndarray, real, shape (n_dof, n_rhs)
+            Load vectors (N, N m), one per column.
+        window : (int, int), optional
+            First and last DOF of the window the loads lie in (default: the
+            span of the non-zero loads and of ``rows``, widened by the
+            bandwidth).  Only with ``method="condensed"``.
+        rows : array_like of int, optional
+            DOFs whose responses are returned (default: the window's with
+            ``"condensed"``, all with ``"lapack"``).
+        method : {"condensed", "lapack"}
+            ``"condensed"``: the DOFs before and after the window are
+            condensed onto it exactly (unpivoted symmetric elimination
+            along the band from both rail ends, compiled with numba), then
+            the window is solved; a frequency with a small pivot is redone
+            by ``"lapack"``.  ``"lapack"``: a pivoted banded LU
+            (``zgbsv``) of the full model per frequency.
+
+        Returns
+        -------
+        numpy.ndarray, complex, shape (n_f, n_rows, n_rhs), m (rad)
+        """
+        loads = np.asarray(loads, dtype=float)
+        if loads.ndim != 2 or loads.shape[0] != self.n_dof:
+            raise ValueError(f"loads must have shape ({self.n_dof}, n_rhs), "
+                             f"got {loads.shape}")
+        if method == "lapack":
+            return _banded.solve_pivoted(self._bands, omega, loads, rows)
         if method != "condensed":
             raise ValueError(f"method = {method!r} is not one of 'condensed', "
                              "'lapack'")
-        out = np.empty((f.size, xr.size, xf.size), dtype=complex)
-        chunk = max(16, int(4e6 // (16 * (self._cell.interior_pos.size + 8)
-                                    * (xf.size + 4))))
-        for lo in range(0, f.size, chunk):
-            sl = slice(lo, lo + chunk)
-            H, small = self._frf_condensed(f[sl], xr, xf)
-            if small.any():
-                idx = np.flatnonzero(small)
-                H[idx] = self._frf_lapack(f[sl][idx], xr, xf)
-            out[sl] = H
-        return out
-
-    def _frf_lapack(self, f, xr, xf):
-        dr, nr, _ = self.rail_shape(xr)
-        df, nf, _ = self.rail_shape(xf)
-        B = np.zeros((self.n_dof, len(xf)), dtype=complex)
-        for k in range(len(xf)):
-            np.add.at(B[:, k], df[k], nf[k])
-        kl, Kb, Cb, Mb = self._bands
-        out = np.empty((f.size, len(xr), len(xf)), dtype=complex)
-        omega = 2.0 * np.pi * f
-        for i, w in enumerate(omega):
-            ab = Kb + (1j * w) * Cb - (w * w) * Mb
-            _, _, u, info = lapack.zgbsv(kl, kl, ab, B.copy(),
-                                         overwrite_ab=1, overwrite_b=1)
-            if info != 0:
-                raise np.linalg.LinAlgError(
-                    f"dynamic stiffness singular at {f[i]:g} Hz (info={info})")
-            out[i] = np.einsum("rk,rkp->rp", nr, u[dr])
-        return out
-
-    def _local_shapes(self, x):
-        """Cell index and the shape vector of each x in cell-local DOFs."""
-        cell = self._cell
-        n_loc = cell.interior_pos.size
-        # element holding x (left element at nodes), then its cell
-        _, nw, _, e = _shape_at(x, self.node_x, self.track.rail,
-                                np.arange(len(self.node_x)),
-                                np.arange(len(self.node_x)))
-        c = e // cell.epb
-        el = e - c * cell.epb
-        vec = np.zeros((x.size, n_loc))
-        for k in range(x.size):
-            loc = [cell.local_w[el[k]], cell.local_psi[el[k]],
-                   cell.local_w[el[k] + 1], cell.local_psi[el[k] + 1]]
-            vec[k, loc] = nw[k]
-        return c, vec
-
-    def _frf_condensed(self, f, xr, xf):
-        cell = self._cell
-        w = 2.0 * np.pi * f
-        nfq = f.size
-        ints = cell.interior_pos >= 0
-        bnds = cell.boundary_pos >= 0
-        ni = int(ints.sum())
-        cf, vf = self._local_shapes(xf)
-        cr, vr = self._local_shapes(xr)
-        order_i = np.argsort(cell.interior_pos[ints])
-        loc_i = np.flatnonzero(ints)[order_i]
-        order_b = np.argsort(cell.boundary_pos[bnds])
-        loc_b = np.flatnonzero(bnds)[order_b]
-        fi = vf[:, loc_i].T                      # (ni, p) interior loads
-        fb = vf[:, loc_b].T                      # (4, p)
-        small = np.zeros(nfq, dtype=bool)
-        # 1. condense the bay interior: X = A_ii^-1 [A_ib, f_i]
-        Aib = (cell.Kib[:, :, None] + (1j * w) * cell.Cib[:, :, None]
-               - (w * w) * cell.Mib[:, :, None])           # (ni, 4, nf)
-        if ni:
-            U = (cell.UK[:, :, None] + (1j * w) * cell.UC[:, :, None]
-                 - (w * w) * cell.UM[:, :, None])
-            scale = (np.abs(cell.UK[:, 0, None])
-                     + w * np.abs(cell.UC[:, 0, None])
-                     + w * w * np.abs(cell.UM[:, 0, None]))
-            rhs = np.concatenate(
-                [Aib, np.repeat(fi[:, :, None].astype(complex), nfq, axis=2)],
-                axis=1)
-            X, ratio = _band_solve(U, rhs, scale)
-            small |= ratio < _PIVOT_TOL
-            Xb, Xf = X[:, :4], X[:, 4:]
-        else:
-            Xb = np.zeros((0, 4, nfq), complex)
-            Xf = np.zeros((0, fi.shape[1], nfq), complex)
-        Abb = (cell.Kbb[:, :, None] + (1j * w) * cell.Cbb[:, :, None]
-               - (w * w) * cell.Mbb[:, :, None])
-        D = Abb - np.einsum("iaf,ibf->abf", Aib, Xb)         # (4, 4, nf)
-        G = fb[:, :, None] - np.einsum("iaf,ipf->apf", Aib, Xf)  # (4, p, nf)
-        # 2. the chain of identical bays, midspan nodes 0..n_bays
-        nb = self.track.n_bays
-        nB = 2 * (nb + 1)
-        UG = np.zeros((nB, 4, nfq), dtype=complex)
-        for a in range(4):
-            for b in range(a, 4):
-                UG[a:nB - 4 + a + 1:2, b - a] += D[a, b]
-        scaleG = np.abs(UG[:, 0]).copy()
-        RG = np.zeros((nB, xf.size, nfq), dtype=complex)
-        for k in range(xf.size):
-            RG[2 * cf[k]:2 * cf[k] + 4, k] += G[:, k]
-        fixed = {"clamped": [0, 1, nB - 2, nB - 1], "pinned": [0, nB - 2],
-                 "free": []}[self.track.end_condition]
-        for i in fixed:
-            UG[i, 1:] = 0.0
-            for p in range(1, 4):
-                if i - p >= 0:
-                    UG[i - p, p] = 0.0
-            UG[i, 0] = 1.0
-            RG[i] = 0.0
-            scaleG[i] = 1.0
-        uB, ratio = _band_solve(UG, RG, scaleG)
-        small |= ratio < _PIVOT_TOL
-        # 3. recover the bays holding the response points
-        out = np.empty((nfq, xr.size, xf.size), dtype=complex)
-        for r in range(xr.size):
-            ub = uB[2 * cr[r]:2 * cr[r] + 4]                      # (4, p, nf)
-            ui = -np.einsum("iaf,apf->ipf", Xb, ub)
-            same = cf == cr[r]
-            if same.any():
-                ui[:, same] += Xf[:, same]
-            resp = (np.einsum("i,ipf->pf", vr[r, loc_i], ui)
-                    + np.einsum("a,apf->pf", vr[r, loc_b], ub))
-            out[:, r, :] = resp.T
-        return out, small
-
-
-_PIVOT_TOL = 1e-8
-
-
-def _band_solve(U, B, scale):
-    """Unpivoted elimination of complex-symmetric banded systems, batched.
-
-    Parameters
-    ----------
-    U : ndarray, shape (n, kl + 1, nf)
-        Upper band, ``U[i, p] = A[i, i + p]``; overwritten.
-    B : ndarray, shape (n, p, nf)
-        Right-hand sides; overwritten by the solution.
-    scale : ndarray, shape (n, nf)
-        Magnitude of each original diagonal, for the pivot check.
-
-    Returns
-    -------
-    x : ndarray, shape (n, p, nf)
-    ratio : ndarray, shape (nf,)
-        Smallest ``|pivot| / scale`` met (small means loss of accuracy).
-    """
-    n, kb, nf = U.shape
-    kl = kb - 1
-    ratio = np.full(nf, np.inf)
-    for j in range(n):
-        piv = U[j, 0]
-        np.minimum(ratio, np.abs(piv) / scale[j], out=ratio)
-        r = min(kl, n - 1 - j)
-        if r == 0:
-            continue
-        lj = U[j, 1:r + 1] / piv
-        B[j + 1:j + r + 1] -= lj[:, None, :] * B[j][None]
-        for q in range(1, r + 1):
-            U[j + q, 0:r - q + 1] -= lj[q - 1] * U[j, q:r + 1]
-    for i in range(n - 1, -1, -1):
-        r = min(kl, n - 1 - i)
-        if r:
-            B[i] -= np.einsum("pf,pkf->kf", U[i, 1:r + 1], B[i + 1:i + r + 1])
-        B[i] /= U[i, 0]
-    return B, ratio
-
+        if window is None:
+            used = np.flatnonzero(np.any(loads != 0.0, axis=1))
+            if rows is not None:
+                used = np.concatenate([used, np.asarray(rows, dtype=int)])
+            if used.size == 0:
+                used = np.array([0])
+            kl = self.bandwidth
+            window = (max(0, int(used.min()) - kl),
+                      min(self.n_dof - 1, int(used.max()) + kl))
+        lo, hi = (int(v) for v in window)
+        if rows is not None:
+            rows = np.asarray(rows, dtype=int)
+            if rows.size and not (rows.min() >= lo and rows.max() <= hi):
+                raise ValueError(f"rows must lie in the window [{lo}, {hi}]")
+            rows = rows - lo
+        return _banded.solve(self._bands, omega, loads, lo, hi, rows)
 
 def _shape_at(x, node_x, rail, dofs_w, dofs_psi):
     """Element, DOFs and shape functions at positions ``x`` of a mesh."""
@@ -658,46 +525,6 @@ def _shape_at(x, node_x, rail, dofs_w, dofs_psi):
     nw = np.where(dofs >= 0, nw, 0.0)
     npsi = np.where(dofs >= 0, npsi, 0.0)
     return dofs, nw, npsi, e
-
-
-def _check_freqs(freqs_hz) -> np.ndarray:
-    try:
-        f = np.asarray(freqs_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(
-            "freqs_hz must be an array of frequencies in Hz, allowed range "
-            f"(0, inf) Hz; got {freqs_hz!r}") from None
-    f = np.atleast_1d(f)
-    if f.ndim != 1 or f.size == 0:
-        raise ValueError(
-            "freqs_hz must be a non-empty 1-D array of frequencies in Hz "
-            f"(allowed range (0, inf) Hz); got shape {f.shape}")
-    bad = ~np.isfinite(f) | (f <= 0)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(
-            f"freqs_hz[{i}] = {float(f[i])!r} Hz is outside the allowed range "
-            "(0, inf) Hz (frequencies must be finite and positive)")
-    return f
-
-
-def _to_bands(A: sp.spmatrix, kl: int) -> np.ndarray:
-    """LAPACK gbsv storage with kl extra rows for the LU fill-in."""
-    A = A.tocoo()
-    ab = np.zeros((3 * kl + 1, A.shape[0]))
-    ab[2 * kl + A.row - A.col, A.col] = A.data
-    return ab
-
-
-def _upper_band(A: sp.spmatrix) -> np.ndarray:
-    """Upper band storage ``U[i, p] = A[i, i + p]`` of a symmetric matrix."""
-    A = sp.coo_matrix(A)
-    off = A.col - A.row
-    kl = int(np.max(np.abs(off))) if A.nnz else 0
-    U = np.zeros((A.shape[0], kl + 1))
-    up = off >= 0
-    np.add.at(U, (A.row[up], off[up]), A.data[up])
-    return U
 
 
 def _geometry(track: Track, nb: int):
@@ -842,35 +669,6 @@ def _assemble(track: Track, nb: int, end: str):
                 node_x=node_x)
 
 
-def _build_cell(track: Track) -> _Cell:
-    a = _assemble(track, 1, "free")
-    n = a["n_full"]
-    bnd = np.array([a["full_w"][0], a["full_psi"][0], a["full_w"][-1],
-                    a["full_psi"][-1]])
-    is_b = np.zeros(n, dtype=bool)
-    is_b[bnd] = True
-    intr = np.flatnonzero(~is_b)
-    interior_pos = -np.ones(n, dtype=int)
-    interior_pos[intr] = np.arange(intr.size)
-    boundary_pos = -np.ones(n, dtype=int)
-    boundary_pos[bnd] = np.arange(4)
-    parts = {}
-    for name in ("K", "C", "M"):
-        A = a[name].tocsr()
-        Aii = A[intr][:, intr]
-        parts["U" + name] = _upper_band(Aii) if intr.size else np.zeros((0, 1))
-        parts[name + "ib"] = A[intr][:, bnd].toarray()
-        parts[name + "bb"] = A[bnd][:, bnd].toarray()
-    kl = max(parts["UK"].shape[1], parts["UC"].shape[1],
-             parts["UM"].shape[1]) - 1
-    for name in ("UK", "UC", "UM"):   # common band width
-        u = parts[name]
-        parts[name] = np.pad(u, ((0, 0), (0, kl + 1 - u.shape[1])))
-    return _Cell(epb=int(track.elements_per_bay), local_w=a["full_w"],
-                 local_psi=a["full_psi"], interior_pos=interior_pos,
-                 boundary_pos=boundary_pos, kl=kl, **parts)
-
-
 @functools.lru_cache(maxsize=32)
 def build(track: Track) -> TrackModel:
     """Assemble (and cache) the finite-element model of a track.
@@ -906,16 +704,15 @@ def build(track: Track) -> TrackModel:
         A.sort_indices()
     pattern = (abs(K) + abs(C) + abs(M)).tocoo()
     kl = int(np.max(np.abs(pattern.row - pattern.col)))
-    bands = (kl, _to_bands(K, kl), _to_bands(C, kl), _to_bands(M, kl))
     arrays = dict(node_x=a["node_x"], sleeper_x=a["sleeper_x"],
                   sleeper_dofs=new_index[a["full_s"]],
                   rail_dofs_w=new_index[a["full_w"]],
                   rail_dofs_psi=new_index[a["full_psi"]])
-    for arr in list(arrays.values()) + list(bands[1:]):
+    for arr in arrays.values():
         arr.flags.writeable = False
     return TrackModel(track=track, M=M, C=C, K=K, n_dof=int(free.size),
-                      element_length=a["le"], bandwidth=kl, _bands=bands,
-                      _cell=_build_cell(track), **arrays)
+                      element_length=a["le"], bandwidth=kl,
+                      _bands=_banded.bands(K, C, M, kl), **arrays)
 
 
 # --------------------------------------------------------------------------
@@ -964,7 +761,7 @@ def mobility(track: Track, freqs_hz, position: Position = "sleeper"
     ----------
     Paper Fig. 3 (measured and calculated mobility above a sleeper).
     """
-    f = _check_freqs(freqs_hz)
+    f = check_freqs(freqs_hz)
     return 2j * np.pi * f * receptance(track, f, position)
 
 
@@ -1402,7 +1199,7 @@ class Modes:
 
 def _count_below(model: TrackModel, w2: float) -> int:
     """Number of eigenvalues of ``(K, M)`` below ``w2`` (Sturm check)."""
-    U = _upper_band(model.K - w2 * model.M)
+    U = _banded.upper_band(model.K - w2 * model.M)
     n, kb = U.shape
     kl = kb - 1
     neg = 0

@@ -40,13 +40,15 @@ def _db(x):
 # receptances
 # ---------------------------------------------------------------------------
 
-def test_direct_receptance_is_the_track_modules():
+def test_direct_receptance_is_the_track_modules_lapack_reference():
     f = np.geomspace(50, 6000, 40)
     rec = lin.receptances(TRACK, f, n_positions=8)
     assert rec.positions_m[0] == 0.0 and rec.positions_m[4] == pytest.approx(
         TRACK.sleeper.spacing / 2)
+    model = trk.build(TRACK)
     for j, pos in ((0, "sleeper"), (4, "midspan")):
-        ref = trk.receptance(TRACK, f, position=pos)
+        x = model.position_x(pos)
+        ref = model.frf(f, [x], [x], method="lapack")[:, 0, 0]
         assert np.max(np.abs(rec.ww[:, j] - ref) / np.abs(ref)) < 1e-9
 
 
@@ -56,13 +58,12 @@ def test_rotation_receptances_reciprocal_and_equal_to_a_full_solve():
     scale = np.sqrt(np.abs(rec.ww * rec.pp))
     assert np.max(np.abs(rec.wp - rec.pw) / scale) < 1e-9
     model = trk.build(TRACK)
-    kl, bands = lin._upper_bands(model)
     dofs, nw, npsi = model.rail_shape(rec.x_m)
     B = np.zeros((model.n_dof, 10))
     for j in range(5):
         np.add.at(B[:, j], dofs[j], nw[j])
         np.add.at(B[:, 5 + j], dofs[j], npsi[j])
-    full = lin._solve_full(model, kl, bands, 2 * np.pi * f, B)
+    full = model.solve(2 * np.pi * f, B, method="lapack")
     pp = np.array([[npsi[j] @ full[i, dofs[j], 5 + j] for j in range(5)]
                    for i in range(f.size)])
     assert np.max(np.abs(pp - rec.pp) / np.abs(pp)) < 1e-9

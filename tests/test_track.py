@@ -11,7 +11,7 @@ import pytest
 import scipy.linalg
 import scipy.sparse.linalg as spla
 
-from railcorr import params, track
+from railcorr import _banded, params, remedies, track
 from railcorr.params import SILENT_TRACK, Ballast, Pad, Rail, Sleeper
 
 
@@ -196,7 +196,11 @@ def test_condensed_solver_matches_pivoted_lapack(monkeypatch):
                                     elements_per_bay=7),
              small(n_bays=7, end_condition="pinned", elements_per_bay=3),
              small(n_bays=6, end_condition="free", elements_per_bay=1,
-                   pad_model="distributed")]
+                   pad_model="distributed"),
+             # irregular spacing: no two bays alike
+             remedies.random_spacing(small(n_bays=9), 0.035, seed=1),
+             remedies.random_spacing(small(n_bays=9, pad_model="distributed"),
+                                     0.035, seed=2)]
     f = np.geomspace(5, 4000, 300)
     for tr in cases:
         m = track.build(tr)
@@ -205,10 +209,23 @@ def test_condensed_solver_matches_pivoted_lapack(monkeypatch):
         b = m.frf(f, xs, xs, method="lapack")
         assert np.abs(a - b).max() <= 1e-9 * np.abs(b).max()
     # forced fall-back: every frequency redone by LAPACK, same answer
-    monkeypatch.setattr(track, "_PIVOT_TOL", np.inf)
+    monkeypatch.setattr(_banded, "PIVOT_TOL", np.inf)
     m = track.build(cases[0])
     np.testing.assert_allclose(m.frf(f[:20], [1.0], [2.0]),
                                m.frf(f[:20], [1.0], [2.0], method="lapack"))
+
+
+def test_solve_checks_its_arguments():
+    m = track.build(small(n_bays=6))
+    om = 2 * np.pi * np.array([100.0, 900.0])
+    with pytest.raises(ValueError, match="loads must have shape"):
+        m.solve(om, np.zeros((m.n_dof + 1, 1)))
+    with pytest.raises(ValueError, match="method = 'svd'"):
+        m.solve(om, np.zeros((m.n_dof, 1)), method="svd")
+    with pytest.raises(ValueError, match="rows must lie in the window"):
+        m.solve(om, np.zeros((m.n_dof, 1)), window=(10, 30), rows=[5])
+    with pytest.raises(ValueError, match="window"):
+        m.solve(om, np.zeros((m.n_dof, 1)), window=(30, m.n_dof))
 
 
 def test_reciprocity():
