@@ -55,9 +55,9 @@ class Bands:
         ``U[i, p] = A[i, i + p]`` of K, C, M.
     reverse : tuple of numpy.ndarray, (n, kl + 1) each
         The same with the DOF order reversed (elimination from the far end).
-    general : numpy.ndarray, (3 kl + 1, n, 3)
+    general : numpy.ndarray, (3, 3 kl + 1, n)
         LAPACK ``gbsv`` storage of K, C, M (with ``kl`` rows for the LU
-        fill-in), last axis K, C, M.
+        fill-in), one after the other.
     reach, reach_reverse : numpy.ndarray of int, (n,)
         How far right of the diagonal row ``i`` can hold a non-zero during
         the elimination (the envelope of K + C + M: the largest
@@ -90,14 +90,14 @@ def bands(K: sp.spmatrix, C: sp.spmatrix, M: sp.spmatrix, kl: int) -> Bands:
     upper = [upper_band(A, kl) for A in (K, C, M)]
     n = upper[0].shape[0]
     reverse = []
-    general = np.zeros((3 * kl + 1, n, 3))
+    general = np.zeros((3, 3 * kl + 1, n))
     for c, U in enumerate(upper):
         R = np.zeros_like(U)
         for p in range(kl + 1):
             i = np.arange(n - p)
             R[i, p] = U[n - 1 - i - p, p]        # B[i, i+p] = A[n-1-i-p, n-1-i]
-            general[2 * kl - p, i + p, c] = U[i, p]      # upper: A[i, i+p]
-            general[2 * kl + p, i, c] = U[i, p]          # lower: A[i+p, i]
+            general[c, 2 * kl - p, i + p] = U[i, p]      # upper: A[i, i+p]
+            general[c, 2 * kl + p, i] = U[i, p]          # lower: A[i+p, i]
         reverse.append(R)
     reach, reach_reverse = (_envelope(sum(np.abs(U) for U in which))
                             for which in (upper, reverse))
@@ -433,7 +433,7 @@ def solve_pivoted(b: Bands, omega, B, rows=None) -> np.ndarray:
     G = b.general
     out = np.empty((omega.size, rows.size, B.shape[1]), dtype=complex)
     for j, w in enumerate(omega):
-        ab = G[..., 0] + (1j * w) * G[..., 1] - (w * w) * G[..., 2]
+        ab = G[0] + (1j * w) * G[1] - (w * w) * G[2]
         _, _, u, info = lapack.zgbsv(b.kl, b.kl, ab, B.astype(complex),
                                      overwrite_ab=1, overwrite_b=1)
         if info != 0:
