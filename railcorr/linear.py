@@ -564,18 +564,9 @@ def _offset(numerics, op, contact):
 
 def _inputs(k, op, numerics):
     """Filtered roughness and curvature per unit roughness amplitude."""
-    rt = _patch_transfer(k * op.a)
+    rt = rough.patch_transfer(k * op.a)
     kap = k**2 * rt if numerics.roughness_curvature else 0.0 * rt
     return rt, kap
-
-
-def _patch_transfer(q):
-    """Transfer 3 (sin q - q cos q) / q^3 of the parabolic patch weight."""
-    q = np.asarray(q, dtype=float)
-    small = np.abs(q) < 1e-3
-    safe = np.where(small, 1.0, q)
-    h = 3.0 * (np.sin(safe) - safe * np.cos(safe)) / safe**3
-    return np.where(small, 1.0 - q**2 / 10.0, h)
 
 
 def _wear_terms(k_l, n_hat, f_hat, g_hat, rt, kap, centre, op, numerics,
@@ -1348,23 +1339,6 @@ def sweep(designs, traffic, speeds_kmh=None, *, years: float = 1.0,
 # The time-domain reference
 # --------------------------------------------------------------------------
 
-def _sines(spectrum, n_per_band, seed):
-    """The sines :func:`railcorr.roughness.synthesize` sums (Eqs. 2-5).
-
-    Its documented construction: per band ``n_per_band`` sines at the
-    mid-points of equal wavenumber steps, amplitude ``sqrt(2/N)
-    10^(L/20)`` um, phases one (M, N) array from
-    ``numpy.random.default_rng(seed)`` in the spectrum's band order.
-    """
-    centres = np.array([rough.band_centre(w) for w in spectrum.index])
-    kap = _band_nodes(centres, n_per_band).ravel()
-    amp = np.repeat(np.sqrt(2.0 / n_per_band) * rough.R_REF
-                    * 10 ** (spectrum.to_numpy(dtype=float) / 20), n_per_band)
-    phase = np.random.default_rng(seed).uniform(
-        0.0, 2.0 * np.pi, size=(centres.size, n_per_band)).ravel()
-    return kap, amp, phase
-
-
 def _predict_wear(x, kap, amp, phase, Tm, kl, block=256):
     """Wear field ``Re sum_j sum_l Tm_jl r^_j e^{i k_jl x}`` on a uniform ``x``.
 
@@ -1419,13 +1393,6 @@ def _time_domain_runs(track, wheelset, speed_kmh, spec, seeds, contact, wear,
         prof = (base if seed == seeds[0] else
                 rough.synthesize(spec, length_m=track.length, seed=seed,
                                  n_per_band=n_per_band))
-        kap, amp, phase = _sines(spec, n_per_band, seed)
-        probe = prof.x[:64]
-        if not np.allclose(prof.r[:64], (amp[:, None] * np.sin(
-                np.multiply.outer(kap, probe) + phase[:, None])).sum(axis=0),
-                rtol=1e-9, atol=1e-6 * rough.R_REF):  # pragma: no cover
-            raise RuntimeError("railcorr.roughness.synthesize no longer sums "
-                               "the sines this comparison rebuilds")
         res = psg.simulate(track, wheelset, prof, **kw)
         diff = res.wear_depth - ref.wear_depth
         r_here = np.interp(res.wear_x, prof.x, prof.r)
@@ -1449,7 +1416,7 @@ def _linear_levels(track, wheelset, speed_kmh, spec, seeds, x, contact, wear,
         numerics)
     acc = 0.0
     for seed in seeds:
-        sines = _sines(spec, rough.DEFAULT_N_PER_BAND, seed)
+        sines = rough.sine_components(spec, rough.DEFAULT_N_PER_BAND, seed)
         y = _linear_field(track, wheelset, speed, x, sines, op, contact,
                           wear, n_positions, numerics, harmonics,
                           fixed_offset)

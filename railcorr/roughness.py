@@ -57,7 +57,8 @@ __all__ = [
     "longest_resolvable_band", "initial_spectrum", "spectrum_from_table",
     "Profile", "synthesize",
     "band_levels", "average_spectra", "sine_level_db",
-    "peak_to_peak_from_band", "patch_filter", "contact_filter_db",
+    "peak_to_peak_from_band", "patch_filter", "patch_transfer",
+    "sine_components", "contact_filter_db",
     "contact_filter_band_db", "read_profile_csv", "write_profile_csv",
     "iso3095_limit", "cnossos_contact_filter", "segment_spectra",
     "round_trip_table", "record_length_study", "line_average_study",
@@ -617,12 +618,54 @@ def _as_profile(x, r) -> Profile:
     return Profile(np.asarray(x), np.asarray(r))
 
 
+def sine_components(spectrum: pd.Series,
+                    n_per_band: int = DEFAULT_N_PER_BAND, seed=None
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The sines :func:`synthesize` sums: wavenumbers, amplitudes, phases.
+
+    Per band ``n_per_band`` sines at the mid-points of equal wavenumber
+    steps (Eq. 3), amplitude ``sqrt(2 / N) 10^(L / 20)`` um (Eq. 5), phases
+    uniform on ``[0, 2 pi)`` drawn as one (n_bands, N) array from
+    ``numpy.random.default_rng(seed)`` in the spectrum's band order; the
+    profile is ``r(x) = sum_j amp_j sin(kappa_j x + phase_j)`` (Eq. 2).
+
+    Parameters
+    ----------
+    spectrum : pandas.Series
+        Band levels, dB re 1 um, indexed by exact band centres, m.
+    n_per_band : int
+        Sines per band N, >= 1.
+    seed : int, numpy.random.SeedSequence or None
+        Seed of the phases; the same seed gives the same sines as
+        :func:`synthesize` with that seed.
+
+    Returns
+    -------
+    kappa : numpy.ndarray, rad/m, (n_bands * N,)
+    amp : numpy.ndarray, m, (n_bands * N,)
+    phase : numpy.ndarray, rad, (n_bands * N,)
+        Band after band, ``N`` sines each.
+
+    References
+    ----------
+    Paper, section 5, Eqs. (2), (3) and (5).
+    """
+    return _sine_components(_check_spectrum(spectrum),
+                            _check_n_per_band(n_per_band), seed)
+
+
+def _check_n_per_band(n_per_band) -> int:
+    if isinstance(n_per_band, bool) or int(n_per_band) != n_per_band \
+            or n_per_band < 1:
+        raise ValueError(f"n_per_band must be a whole number >= 1, got "
+                         f"{n_per_band!r}")
+    return int(n_per_band)
+
+
 def _sine_components(table: pd.DataFrame, n_per_band: int,
                      seed) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Wavenumbers (rad/m), amplitudes (m) and phases of Eqs. (2), (3), (5).
-
-    ``table`` is a validated spectrum, :func:`_check_spectrum`.
-    """
+    """:func:`sine_components` of a validated spectrum (``table`` from
+    :func:`_check_spectrum`)."""
     m = len(table)
     k_lo = 2.0 * np.pi / table["upper_m"].to_numpy()     # longest wavelength
     k_hi = 2.0 * np.pi / table["lower_m"].to_numpy()
@@ -695,11 +738,7 @@ def synthesize(spectrum: pd.Series, length_m: float, dx_m: float = 0.5e-3,
     """
     length = _check_positive("length_m", length_m)
     dx = _check_positive("dx_m", dx_m)
-    if isinstance(n_per_band, bool) or int(n_per_band) != n_per_band \
-            or n_per_band < 1:
-        raise ValueError(f"n_per_band must be a whole number >= 1, got "
-                         f"{n_per_band!r}")
-    n_per_band = int(n_per_band)
+    n_per_band = _check_n_per_band(n_per_band)
     if not math.isfinite(float(x0_m)):
         raise ValueError(f"x0_m must be finite, got {x0_m!r}")
     table = _check_spectrum(spectrum)
@@ -1115,9 +1154,34 @@ def _patch_block(x0: float, dx: float, r: np.ndarray, xq: np.ndarray,
     return 0.75 * total
 
 
-def _transfer(ka: np.ndarray) -> np.ndarray:
-    """H(ka) = 3 (sin ka - ka cos ka) / (ka)^3 (series for small ka)."""
+def patch_transfer(ka) -> np.ndarray:
+    """Transfer function of the :func:`patch_filter` weight, ``H(ka)``.
+
+    ``H(q) = 3 (sin q - q cos q) / q^3``, the Fourier transform of the
+    parabolic weight over ``|xi| <= a``; real, since the weight is even.
+
+    Parameters
+    ----------
+    ka : float or array_like, -
+        Wavenumber ``k = 2 pi / lambda`` times the patch semi-axis ``a``
+        along the rail; finite.
+
+    Returns
+    -------
+    numpy.ndarray of float, -
+        ``H``: 1 for long waves (the series ``1 - (ka)^2 / 10`` below
+        ``|ka| = 1e-3``), zeros at ``ka = 4.493, 7.725, ...``, negative
+        between the first two.
+
+    Raises
+    ------
+    ValueError
+        If ``ka`` holds a non-finite value.
+    """
     ka = np.asarray(ka, dtype=float)
+    if not np.all(np.isfinite(ka)):
+        raise ValueError(f"ka must be finite (k a, -), got "
+                         f"{ka[~np.isfinite(ka)].ravel()[0]!r}")
     small = np.abs(ka) < 1e-3
     safe = np.where(small, 1.0, ka)
     h = 3.0 * (np.sin(safe) - safe * np.cos(safe)) / safe ** 3
@@ -1154,7 +1218,7 @@ def contact_filter_db(wavelength_m, a) -> np.ndarray:
     if np.any(~np.isfinite(aa) | (aa < 0)):
         raise ValueError("a must be finite and >= 0 m")
     with np.errstate(divide="ignore"):
-        return 20.0 * np.log10(np.abs(_transfer(2.0 * np.pi * aa / wl)))
+        return 20.0 * np.log10(np.abs(patch_transfer(2.0 * np.pi * aa / wl)))
 
 
 def contact_filter_band_db(a: float, lambda_min_m: float = 0.010,
@@ -1195,7 +1259,7 @@ def contact_filter_band_db(a: float, lambda_min_m: float = 0.010,
     k_hi = 2.0 * np.pi / table["lower_m"].to_numpy()
     t = (np.arange(n_points) + 0.5) / n_points
     k = k_lo[:, None] + t[None, :] * (k_hi - k_lo)[:, None]
-    gain = np.mean(_transfer(k * a) ** 2, axis=1)
+    gain = np.mean(patch_transfer(k * a) ** 2, axis=1)
     out = _spectrum(table["centre_m"].to_numpy(), 10.0 * np.log10(gain))
     return out.rename("filter_db")
 

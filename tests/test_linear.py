@@ -123,13 +123,6 @@ def test_operating_point_derivatives_are_the_contact_modules():
     assert op.hertz_stiffness == pytest.approx(kh, rel=1e-9)
 
 
-def test_patch_transfer_is_the_roughness_modules():
-    a = 7.3e-3
-    wl = np.array([0.1, 0.04, 0.02, 0.012, 0.008])
-    ours = lin._patch_transfer(2 * np.pi / wl * a)
-    assert np.allclose(_db(ours), rough.contact_filter_db(wl, a), atol=1e-9)
-
-
 # ---------------------------------------------------------------------------
 # closed forms
 # ---------------------------------------------------------------------------
@@ -180,7 +173,7 @@ def test_without_rail_surface_velocity_only_the_vertical_receptance_counts():
     om = k * v
     op = lin.operating_point(PAX)
     m, J, R = PAX.wheel_mass, PAX.wheel_inertia, PAX.wheel_radius
-    H = lin._patch_transfer(k * op.a)
+    H = rough.patch_transfer(k * op.a)
     for j, pos in ((0, "sleeper"), (4, "midspan")):
         a = trk.receptance(TRACK, v / wl, position=pos)   # no g_el: a node
         n_ref = op.hertz_stiffness * H / (

@@ -125,7 +125,7 @@ def test_round_trip_7_realisations_20_bays(target, realisations):
 
 
 def test_synthesis_follows_eqs_2_3_5(target):
-    kappa, amp, phase = rg._sine_components(rg._check_spectrum(target), 20, 0)
+    kappa, amp, phase = rg.sine_components(target, 20, 0)
     assert kappa.size == amp.size == phase.size == 11 * 20
     # N sines per band carry the band mean square 10^(L/10) um^2 (Eq. 5)
     ms = (amp.reshape(11, 20) ** 2 / 2).sum(axis=1)
@@ -141,6 +141,23 @@ def test_synthesis_follows_eqs_2_3_5(target):
     p = rg.synthesize(target, 0.5, DX, n_per_band=20, seed=0, x0_m=3.0)
     direct = np.sin(np.multiply.outer(p.x, kappa) + phase) @ amp
     assert np.allclose(p.r, direct, rtol=0, atol=1e-12 * np.abs(direct).max())
+
+
+def test_sine_components_check_their_arguments(target):
+    with pytest.raises(ValueError, match="n_per_band"):
+        rg.sine_components(target, 0, 0)
+    with pytest.raises(ValueError, match="spectrum"):
+        rg.sine_components(target.to_numpy(), 20, 0)
+
+
+def test_patch_transfer_series_meets_the_closed_form_and_checks_input():
+    # across the switch to the series at |ka| = 1e-3, and its first zero
+    q = np.array([0.999e-3, 1.001e-3])
+    assert np.allclose(rg.patch_transfer(q), 1 - q ** 2 / 10, rtol=1e-12)
+    assert abs(rg.patch_transfer(4.493409457909064)) < 1e-12
+    assert rg.patch_transfer(0.0) == 1.0
+    with pytest.raises(ValueError, match="ka must be finite"):
+        rg.patch_transfer([1.0, np.nan])
 
 
 def test_synthesis_is_deterministic_per_seed(target):
@@ -291,6 +308,8 @@ def test_patch_filter_matches_the_analytic_transfer_for_a_sine(lam, a):
     gain = 10 ** (rg.contact_filter_db(lam, a) / 20)
     h = 3 * (math.sin(k * a) - k * a * math.cos(k * a)) / (k * a) ** 3
     assert gain == pytest.approx(abs(h))
+    assert rg.patch_transfer(k * a) == pytest.approx(h, rel=1e-12)
+    # the residual below is against h: the sign (phase) is right too
     # residual: linear interpolation of the samples, ~ (k dx)^2 / 24
     tol = (k * DX) ** 2 / 12 + 1e-9
     assert np.max(np.abs(got - h * amp * np.sin(k * xq + 0.4))) <= tol * amp
