@@ -85,6 +85,13 @@ from scipy.special import elliprd, elliprf
 
 from railcorr.params import Contact
 
+try:  # the compiled twin of the creep law; without numba it runs as Python
+    import numba
+    _njit = numba.njit(cache=True, fastmath=True)
+except ImportError:  # pragma: no cover
+    def _njit(f):
+        return f
+
 __all__ = [
     "HertzCoefficients", "HertzResult", "HertzTable",
     "effective_modulus", "shear_modulus",
@@ -93,6 +100,7 @@ __all__ = [
     "force_from_approach", "hertz_stiffness",
     "kalker_c11", "saturate", "creep_force", "creep_force_derivative",
     "creep_force_and_derivative", "creepage_from_force",
+    "creep_force_kernel", "creep_force_kernel_dn",
     "C11_POISSON", "C11_RATIO", "C11_A_LE_B", "C11_A_GT_B",
 ]
 
@@ -1113,23 +1121,9 @@ def saturate(linear_force, limit):
     ----------
     Shen, Hedrick & Elkins (1983).
     """
-    if _is_scalar(linear_force, limit):
-        return _she_scalar(_finite_float(linear_force, "linear_force"),
-                           _finite_float(limit, "limit"))[0]
     f = _finite(linear_force, "linear_force")
     lim = _finite(limit, "limit")
     return _out(_she(f, lim)[0])
-
-
-def _she_scalar(f: float, lim: float) -> tuple:
-    """SHE force and dF/dF_lin for plain floats."""
-    if not lim > 0.0:
-        return 0.0, 0.0
-    beta = abs(f) / lim
-    if beta > 3.0:
-        return math.copysign(lim, f), 0.0
-    u = 1.0 - beta / 3.0
-    return f * (1.0 - beta / 3.0 + beta * beta / 27.0), u * u
 
 
 def _she(f: np.ndarray, lim: np.ndarray):
@@ -1146,6 +1140,83 @@ def _she(f: np.ndarray, lim: np.ndarray):
     u = 1.0 - b3 / 3.0
     force = np.copysign(np.maximum(lim, 0.0) * b3 * (u + b3 * b3 / 27.0), f)
     return force, u * u
+
+
+# The numba twin of _she for compiled kernels (railcorr.passage): the same
+# law for one contact, written out in plain floats; a test binds the two.
+# numba caches a kernel per file: after editing these, clear the kernels'
+# caches (__pycache__/*.nbi, *.nbc of railcorr.passage) or touch passage.py.
+
+@_njit
+def creep_force_kernel(creepage, kc, limit):
+    """Creep force and ``dF/dgamma`` of one contact, compiled (numba).
+
+    The Shen-Hedrick-Elkins law of :func:`creep_force` for plain floats,
+    for kernels compiled with numba (without numba, plain Python).
+
+    Parameters
+    ----------
+    creepage : float, -
+        Longitudinal creepage ``gamma``.
+    kc : float, N
+        Kalker's linear stiffness ``G a b C11`` (<= 0: no contact).
+    limit : float, N
+        Friction limit ``mu N`` (<= 0: no contact).
+
+    Returns
+    -------
+    force : float, N
+        ``F = F_lin (1 - beta/3 + beta^2/27)`` with ``F_lin = kc gamma``,
+        ``beta = |F_lin| / limit``; ``limit sign(F_lin)`` for beta >= 3;
+        0 without contact.
+    derivative : float, N
+        ``dF/dgamma = kc (1 - beta/3)^2`` (0 beyond beta = 3 and without
+        contact).
+    """
+    if limit <= 0.0 or kc <= 0.0:
+        return 0.0, 0.0
+    f = kc * creepage
+    beta = abs(f) / limit
+    if beta >= 3.0:
+        return math.copysign(limit, f), 0.0
+    s = 1.0 - beta / 3.0 + beta * beta / 27.0
+    # F = f * s(beta); dF/dgamma = kc * (s + beta * ds/dbeta)
+    ds = -1.0 / 3.0 + 2.0 * beta / 27.0
+    return f * s, kc * (s + beta * ds)
+
+
+@_njit
+def creep_force_kernel_dn(creepage, kc, limit, n):
+    """``dF/dN`` of :func:`creep_force_kernel` at fixed creepage, compiled.
+
+    With the patch growing with the load, ``kc ~ N^(2/3)`` and
+    ``limit = mu N``: ``dF/dN = (F_lin / N) (2/3 s - beta s'(beta) / 3)``,
+    ``s = 1 - beta/3 + beta^2/27``; ``limit sign(F_lin) / N`` for
+    beta >= 3; 0 without contact.
+
+    Parameters
+    ----------
+    creepage : float, -
+    kc : float, N
+        ``G a b C11`` at the load ``n``.
+    limit : float, N
+        ``mu n``.
+    n : float, N
+        Normal force (<= 0: no contact).
+
+    Returns
+    -------
+    float, -
+    """
+    if limit <= 0.0 or kc <= 0.0 or n <= 0.0:
+        return 0.0
+    f = kc * creepage
+    beta = abs(f) / limit
+    if beta >= 3.0:
+        return math.copysign(limit / n, f)
+    s = 1.0 - beta / 3.0 + beta * beta / 27.0
+    ds = -1.0 / 3.0 + 2.0 * beta / 27.0
+    return (f / n) * (2.0 / 3.0 * s - beta * ds / 3.0)
 
 
 def _creep_prepare(creepage, normal_force, a, b, c: Contact, c11):
@@ -1186,26 +1257,6 @@ def _creep_prepare(creepage, normal_force, a, b, c: Contact, c11):
     return lin, k, lim
 
 
-def _creep_scalar(creepage, normal_force, a, b, c: Contact, c11) -> tuple:
-    """Creepage, linear stiffness k = G a b C11 and mu N, plain floats."""
-    gam = _finite_float(creepage, "creepage")
-    n = _finite_float(normal_force, "normal_force")
-    aa = _finite_float(a, "a")
-    bb = _finite_float(b, "b")
-    if aa < 0.0 or bb < 0.0:
-        raise ValueError("semi-axes a and b must be >= 0 (m)")
-    if not (n > 0.0 and aa > 0.0 and bb > 0.0):
-        return gam, 0.0, 0.0
-    if c11 is None:
-        c11v = _c11_scalar(aa / bb, c.poisson)
-    else:
-        c11v = _finite_float(c11, "c11")
-        if not c11v > 0.0:
-            raise ValueError(f"c11 must be positive, got {c11!r}")
-    g_mod = c.youngs_modulus / (2.0 * (1.0 + c.poisson))
-    return gam, g_mod * aa * bb * c11v, c.friction * n
-
-
 def creep_force_and_derivative(creepage, normal_force, a, b,
                                contact: Contact, c11=None):
     """Saturated longitudinal creep force and its derivative dF/dgamma.
@@ -1221,11 +1272,6 @@ def creep_force_and_derivative(creepage, normal_force, a, b,
         beta <= 3, 0 beyond (and 0 without contact).
     """
     c = _contact(contact)
-    if _is_scalar(creepage, normal_force, a, b) and (
-            c11 is None or _is_scalar(c11)):
-        gam, k, lim = _creep_scalar(creepage, normal_force, a, b, c, c11)
-        force, slope = _she_scalar(k * gam, lim)
-        return force, k * slope
     lin, k, lim = _creep_prepare(creepage, normal_force, a, b, c, c11)
     force, slope = _she(lin, lim)
     return _out(force), _out(k * slope)
@@ -1265,10 +1311,9 @@ def creep_force(creepage, normal_force, a, b, contact: Contact, c11=None):
 
     Notes
     -----
-    Plain-number arguments take a pure-Python path (~3.5 us CPU time with
-    ``c11`` given, ~5 us without); arrays broadcast together (7 values:
-    ~40 us with ``c11`` given, ~90 us without -- pass the table's C11 in a
-    time loop).
+    Arguments broadcast together (7 values: ~40 us CPU time with ``c11``
+    given, ~90 us without -- pass the table's C11 in a time loop).  The
+    compiled kernels take :func:`creep_force_kernel`, the same law.
 
     References
     ----------

@@ -318,37 +318,9 @@ def _interp_uniform(x0, dx, table, x):
     return table[i] * (1.0 - f) + table[i + 1] * f
 
 
-@_njit
-def _she(creepage, kc, limit):
-    """Shen-Hedrick-Elkins creep force and its derivative in the creepage.
-
-    ``kc = G a b C11`` (N), ``limit = mu N`` (N).  Same law as
-    :func:`railcorr.contact.creep_force` (a test binds the two).
-    """
-    if limit <= 0.0 or kc <= 0.0:
-        return 0.0, 0.0
-    f = kc * creepage
-    beta = abs(f) / limit
-    if beta >= 3.0:
-        return math.copysign(limit, f), 0.0
-    s = 1.0 - beta / 3.0 + beta * beta / 27.0
-    # F = f * s(beta); dF/dgamma = kc * (s + beta * ds/dbeta)
-    ds = -1.0 / 3.0 + 2.0 * beta / 27.0
-    return f * s, kc * (s + beta * ds)
-
-
-@_njit
-def _she_dn(creepage, kc, limit, n):
-    """d F_SHE / d N at fixed creepage (kc ~ N^(2/3), limit = mu N)."""
-    if limit <= 0.0 or kc <= 0.0 or n <= 0.0:
-        return 0.0
-    f = kc * creepage
-    beta = abs(f) / limit
-    if beta >= 3.0:
-        return math.copysign(limit / n, f)
-    s = 1.0 - beta / 3.0 + beta * beta / 27.0
-    ds = -1.0 / 3.0 + 2.0 * beta / 27.0
-    return (f / n) * (2.0 / 3.0 * s - beta * ds / 3.0)
+# the creep law of railcorr.contact, compiled there
+_she = hz.creep_force_kernel
+_she_dn = hz.creep_force_kernel_dn
 
 
 @_njit

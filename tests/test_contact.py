@@ -439,12 +439,32 @@ def test_creep_formula_and_derivative(patch):
     num = (rc.creep_force(gam + d, N0, h.a, h.b, CONTACT)
            - rc.creep_force(gam - d, N0, h.a, h.b, CONTACT)) / (2 * d)
     np.testing.assert_allclose(df, num, rtol=1e-5, atol=1e-6 * k)
-    for g, fj, dj in zip(gam, f, df):     # the plain-number path agrees
-        fs, ds = rc.creep_force_and_derivative(float(g), N0, float(h.a),
-                                               float(h.b), CONTACT)
-        assert fs == pytest.approx(fj, rel=1e-12, abs=1e-9)
-        assert ds == pytest.approx(dj, rel=1e-12, abs=1e-9)
     assert rc.saturate(k * gam[3], mu_n) == pytest.approx(f[3], rel=1e-12)
+
+
+def test_compiled_creep_law_is_the_numpy_one(patch):
+    """creep_force_kernel(_dn), the kernels' twin: values, dF/dgamma, dF/dN."""
+    h, k = patch
+    mu = CONTACT.friction
+    c11 = float(rc.kalker_c11(h.a / h.b, CONTACT.poisson))
+    gam = np.array([-3e-3, -1e-4, 0.0, 5e-5, 1e-4, 5e-4, 1e-3, 1e-2])
+    f, df = rc.creep_force_and_derivative(gam, N0, h.a, h.b, CONTACT,
+                                          c11=c11)
+    kc = rc.shear_modulus(CONTACT) * h.a * h.b * c11
+    # dF/dN at fixed creepage from the numpy law, kc ~ N^(2/3), limit mu N
+    dn = 1e-4 * N0
+    def law(n):
+        return rc.saturate(kc * (n / N0) ** (2 / 3) * gam, mu * n)
+    dfdn = (law(N0 + dn) - law(N0 - dn)) / (2 * dn)
+    for j, g in enumerate(gam):
+        fj, dj = rc.creep_force_kernel(float(g), kc, mu * N0)
+        assert fj == pytest.approx(f[j], rel=1e-12, abs=1e-9)
+        assert dj == pytest.approx(df[j], rel=1e-12, abs=1e-9)
+        assert rc.creep_force_kernel_dn(float(g), kc, mu * N0, N0) == \
+            pytest.approx(dfdn[j], rel=1e-6, abs=1e-12)
+    # no contact: zero force, slope and load derivative
+    assert rc.creep_force_kernel(1e-3, 0.0, 0.0) == (0.0, 0.0)
+    assert rc.creep_force_kernel_dn(1e-3, kc, mu * N0, 0.0) == 0.0
 
 
 def test_zero_normal_force_gives_zero_force(patch):

@@ -257,16 +257,6 @@ def test_same_input_same_result(rough_runs):
                                   rough_runs["fast"].wear_depth)
 
 
-def test_creep_law_in_the_kernel_is_the_contact_modules():
-    n, a, b = 1e5, 7.27e-3, 5.36e-3
-    c11 = float(hz.kalker_c11(a / b, params.CONTACT.poisson))
-    kc = hz.shear_modulus(params.CONTACT) * a * b * c11
-    for g in (-3e-3, -1e-4, 0.0, 5e-5, 1e-4, 1e-3, 1e-2):
-        f, _ = passage._she(g, kc, params.CONTACT.friction * n)
-        ref = hz.creep_force(g, n, a, b, params.CONTACT, c11=c11)
-        assert f == pytest.approx(float(ref), rel=1e-12, abs=1e-9)
-
-
 def test_time_step_too_coarse_for_the_contact_is_refused():
     with pytest.raises(ValueError, match="too large for the contact"):
         passage.simulate(TRACK, WHEEL, _smooth(TRACK),
