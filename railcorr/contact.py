@@ -76,7 +76,6 @@ References
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass
 
@@ -122,22 +121,6 @@ def _finite(value, name: str) -> np.ndarray:
         raise ValueError(
             f"{name} must be finite: {bad} non-finite value(s){shown}")
     return arr
-
-
-def _is_scalar(*values) -> bool:
-    """True if all values are plain numbers (float, int, numpy scalars)."""
-    for v in values:
-        if isinstance(v, bool) or not isinstance(v, (float, int, np.number)):
-            return False
-    return True
-
-
-def _finite_float(value, name: str) -> float:
-    """A plain number as a finite float; ValueError naming ``name``."""
-    x = float(value)
-    if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return x
 
 
 def _positive(value, name: str, unit: str) -> np.ndarray:
@@ -339,9 +322,6 @@ class HertzCoefficients:
 
     def force_from_approach(self, approach):
         """Normal force ``C_H max(approach, 0)^1.5``, N (approach in m)."""
-        if _is_scalar(approach, self.gamma):
-            d = _finite_float(approach, "approach")
-            return (max(d, 0.0) / self.gamma) ** 1.5
         d = _finite(approach, "approach")
         return _out(np.asarray((np.maximum(d, 0.0) / self.gamma) ** 1.5))
 
@@ -350,18 +330,12 @@ class HertzCoefficients:
 
         0 where ``normal_force <= 0`` (normal force in N).
         """
-        if _is_scalar(normal_force, self.gamma):
-            n = _finite_float(normal_force, "normal_force")
-            return 1.5 * math.cbrt(n) / self.gamma if n > 0.0 else 0.0
         n = _finite(normal_force, "normal_force")
         return _out(np.asarray(1.5 * np.cbrt(np.maximum(n, 0.0))
                                / self.gamma))
 
     def patch(self, normal_force) -> "HertzResult":
         """The :class:`HertzResult` for ``normal_force`` (N, <= 0: none)."""
-        if _is_scalar(normal_force, self.alpha, self.beta, self.gamma):
-            return _patch_scalar(_finite_float(normal_force, "normal_force"),
-                                 self.alpha, self.beta, self.gamma)
         return _patch(_finite(normal_force, "normal_force"), self.alpha,
                       self.beta, self.gamma)
 
@@ -500,14 +474,6 @@ def _patch(n: np.ndarray, alpha, beta, gamma) -> HertzResult:
                        _out(np.asarray(beta * n13)),
                        _out(np.asarray(gamma * n13 * n13)),
                        _out(np.asarray(1.5 / np.pi * n13 / (alpha * beta))))
-
-
-def _patch_scalar(n: float, alpha: float, beta: float,
-                  gamma: float) -> HertzResult:
-    """Scalar version of :func:`_patch` (plain floats, no numpy overhead)."""
-    n13 = math.cbrt(n) if n > 0.0 else 0.0
-    return HertzResult(alpha * n13, beta * n13, gamma * n13 * n13,
-                       1.5 / math.pi * n13 / (alpha * beta))
 
 
 def hertz_curvatures(normal_force, curvature_along, curvature_across,
@@ -699,13 +665,11 @@ class HertzTable:
 
     Cost (CPU time per call, numpy 2.4, Python 3.11, the 2-core build
     machine; wall time on a loaded machine can be twice that):
-    plain-number arguments take a pure-Python path -- ``coefficients``
-    ~4 us, ``hertz`` ~5 us, ``HertzCoefficients.force_from_approach``
-    ~1.5 us; arrays of 7 values (realisations) ~20 us and ~30 us; arrays of
-    1000 values ~45 us and ~70 us.  The exact routine costs ~130 us
-    (scalar) and ~2.8 ms (1000 values); building a table ~16 ms.  A
-    40,000-step passage spends ~0.2 s (scalar) to ~1.2 s (7 realisations)
-    in the table.
+    ``coefficients`` and ``hertz`` on arrays of 7 values (realisations)
+    ~20 us and ~30 us, on 1000 values ~45 us and ~70 us.  The exact routine
+    costs ~130 us (one value) and ~2.8 ms (1000 values); building a table
+    ~16 ms.  The time-domain kernel (:mod:`railcorr.passage`) interpolates
+    :attr:`nodes` itself, compiled.
     """
 
     def __init__(self, contact: Contact, wheel_radius: float,
@@ -737,9 +701,6 @@ class HertzTable:
         self._diff = np.diff(self.nodes, axis=0)
         self._diff.setflags(write=False)
         self._inv_step = 1.0 / self.log_step
-        # plain-Python copies for the scalar path
-        self._rows = [tuple(map(float, r)) for r in self.nodes]
-        self._drows = [tuple(map(float, r)) for r in self._diff]
 
     @property
     def curvature_nodes(self) -> np.ndarray:
@@ -753,25 +714,6 @@ class HertzTable:
                 f"{k[-1] * self.wheel_radius:.3g}], {self._n} nodes)")
 
     # -- curvature argument -------------------------------------------------
-
-    def _k_scalar(self, roughness_curvature, curvature_along_) -> float:
-        if curvature_along_ is not None:
-            if roughness_curvature is not None:
-                raise ValueError("give either roughness_curvature or "
-                                 "curvature_along, not both")
-            k = _finite_float(curvature_along_, "curvature_along")
-            if not k > 0.0:
-                raise ValueError(f"curvature_along must be positive (in "
-                                 f"1/m), got {curvature_along_!r}")
-            return k
-        rc = 0.0 if roughness_curvature is None else _finite_float(
-            roughness_curvature, "roughness_curvature")
-        k = 1.0 / self.wheel_radius - rc
-        if not k > 0.0:
-            raise ValueError(
-                "1/R - roughness_curvature must be positive (a trough "
-                "sharper than the wheel); floor it with floor_curvature")
-        return k
 
     def _k(self, roughness_curvature, curvature_along_) -> np.ndarray:
         """Curvature array; validated lazily in :meth:`_lookup`."""
@@ -800,20 +742,6 @@ class HertzTable:
                              f"got min {k.min()!r}")
 
     # -- interpolation ------------------------------------------------------
-
-    def _lookup_scalar(self, k: float) -> tuple:
-        """(alpha, beta, gamma, c11) at one curvature, plain floats."""
-        s = (math.log(k) - self.log_k0) * self._inv_step
-        if 0.0 <= s < self._n - 1:
-            i = int(s)
-            w = s - i
-            r = self._rows[i]
-            d = self._drows[i]
-            return (r[0] + w * d[0], r[1] + w * d[1], r[2] + w * d[2],
-                    r[3] + w * d[3])
-        co = hertz_coefficients(k, self.curvature_across, self.contact)
-        return (float(co.alpha), float(co.beta), float(co.gamma),
-                float(co.c11))
 
     def _lookup(self, k: np.ndarray, from_roughness: bool = False
                 ) -> np.ndarray:
@@ -864,12 +792,8 @@ class HertzTable:
         Returns
         -------
         HertzCoefficients
-            Plain floats for a scalar argument, arrays otherwise.
+            Numpy scalars for a scalar argument, arrays otherwise.
         """
-        if _is_scalar(*(v for v in (roughness_curvature, curvature_along)
-                        if v is not None)):
-            return HertzCoefficients(*self._lookup_scalar(
-                self._k_scalar(roughness_curvature, curvature_along)))
         v = self._lookup(self._k(roughness_curvature, curvature_along),
                          curvature_along is None)
         return HertzCoefficients(_out(v[..., 0]), _out(v[..., 1]),
@@ -891,13 +815,6 @@ class HertzTable:
         HertzResult
             a (along the rail), b (across), approach, p0.
         """
-        if _is_scalar(normal_force, *(
-                v for v in (roughness_curvature, curvature_along)
-                if v is not None)):
-            n = _finite_float(normal_force, "normal_force")
-            al, be, ga, _ = self._lookup_scalar(
-                self._k_scalar(roughness_curvature, curvature_along))
-            return _patch_scalar(n, al, be, ga)
         n = _finite(normal_force, "normal_force")
         v = self._lookup(self._k(roughness_curvature, curvature_along),
                          curvature_along is None)
@@ -976,41 +893,6 @@ def _c11_slender(g: np.ndarray, nu: float) -> np.ndarray:
     return 2.0 * np.pi / (lam * g) * (1.0 + (3.0 - math.log(4.0)) / lam)
 
 
-_G_LE_LIST = [float(v) for v in _G_LE]
-_C_LE_LIST = [[float(v) for v in row] for row in _C_LE]
-_G_GT_LIST = [float(v) for v in C11_RATIO]
-_C_GT_LIST = [[float(v) for v in row] for row in C11_A_GT_B]
-
-
-def _interp_scalar(x: float, xp: list, fp: list) -> float:
-    """np.interp for one point (xp ascending, constant beyond the ends)."""
-    if x <= xp[0]:
-        return fp[0]
-    if x >= xp[-1]:
-        return fp[-1]
-    j = bisect.bisect_right(xp, x) - 1
-    return fp[j] + (x - xp[j]) * (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
-
-
-def _c11_scalar(aob: float, nu: float) -> float:
-    """:func:`kalker_c11` for one positive a/b, in plain Python."""
-    w = (8.0 * (nu - 0.25) * (nu - 0.5), -16.0 * nu * (nu - 0.5),
-         8.0 * nu * (nu - 0.25))
-    if aob <= 1.0:
-        xp, table, g = _G_LE_LIST, _C_LE_LIST, aob
-    else:
-        xp, table, g = _G_GT_LIST, _C_GT_LIST, 1.0 / aob
-    inv = 0.0
-    for j in range(3):
-        inv += w[j] / _interp_scalar(g, xp, table[j])
-    c = 1.0 / inv
-    g0 = _G_GT_LIST[0]
-    if aob > 1.0 and g < g0:
-        c *= float(_c11_slender(np.asarray(g), nu)
-                   / _c11_slender(np.asarray(g0), nu))
-    return c
-
-
 def kalker_c11(a_over_b, poisson: float, slender: str = "asymptote"):
     """Kalker's linear longitudinal creep coefficient C11.
 
@@ -1063,15 +945,6 @@ def kalker_c11(a_over_b, poisson: float, slender: str = "asymptote"):
     if slender not in ("asymptote", "raise"):
         raise ValueError(f"slender = {slender!r} is not 'asymptote' or "
                          "'raise'")
-    if _is_scalar(a_over_b):
-        x = _finite_float(a_over_b, "a_over_b")
-        if not x > 0.0:
-            raise ValueError(f"a_over_b must be positive, got {a_over_b!r}")
-        if slender == "raise" and x > 1.0 / C11_RATIO[0]:
-            raise ValueError(
-                f"a_over_b = {x:.4g} gives b/a < 0.1, beyond Kalker's table "
-                "(slender='raise')")
-        return _c11_scalar(x, nu)
     aob = _positive(a_over_b, "a_over_b", "-")
     le = aob <= 1.0
     g = np.where(le, aob, 1.0 / aob)

@@ -213,19 +213,10 @@ def test_table_whole_range(table):
                                    rtol=1e-6, err_msg=name)
 
 
-def test_table_scalar_matches_array(table):
-    rough = np.array([-0.3, 0.0, 0.4]) / R
-    arr = table.hertz(np.full(3, N0), rough)
-    for j, r2 in enumerate(rough):
-        sc = table.hertz(N0, float(r2))
-        assert isinstance(sc.a, float)
-        for name in ("a", "b", "approach", "p0"):
-            assert getattr(sc, name) == pytest.approx(
-                getattr(arr, name)[j], rel=1e-13)
-    co = table.coefficients(0.1)
-    assert co.force_from_approach(1e-4) == pytest.approx(
-        table.force_from_approach(np.array([1e-4]), np.array([0.1]))[0],
-        rel=1e-13)
+def test_table_stiffness_force_and_c11_match_the_exact_routines(table):
+    co = table.coefficients(np.array([0.1]))
+    assert co.force_from_approach(np.array([1e-4]))[0] == pytest.approx(
+        co.hertz_constant[0] * 1e-4 ** 1.5, rel=1e-13)
     assert table.stiffness(N0) == pytest.approx(
         rc.hertz_stiffness(N0, R, CONTACT), rel=1e-6)
     assert table.c11() == pytest.approx(
@@ -348,13 +339,6 @@ def test_c11_slender_patch():
         rc.kalker_c11(np.array([1.0, 11.0]), 0.3, slender="raise")
     with pytest.raises(ValueError, match="b/a < 0.1"):
         rc.kalker_c11(11.0, 0.3, slender="raise")
-
-
-def test_c11_scalar_matches_array():
-    ratios = np.array([0.01, 0.05, 0.13, 0.5, 0.77, 1.0, 1.36, 4.2, 9.5, 30.0])
-    arr = rc.kalker_c11(ratios, 0.3)
-    for r, c in zip(ratios, arr):
-        assert rc.kalker_c11(float(r), 0.3) == pytest.approx(c, rel=1e-12)
 
 
 def test_c11_validation():
