@@ -76,7 +76,6 @@ References
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass
 
@@ -84,6 +83,13 @@ import numpy as np
 from scipy.special import elliprd, elliprf
 
 from railcorr.params import Contact
+
+try:  # the compiled twin of the creep law; without numba it runs as Python
+    import numba
+    _njit = numba.njit(cache=True, fastmath=True)
+except ImportError:  # pragma: no cover
+    def _njit(f):
+        return f
 
 __all__ = [
     "HertzCoefficients", "HertzResult", "HertzTable",
@@ -93,6 +99,7 @@ __all__ = [
     "force_from_approach", "hertz_stiffness",
     "kalker_c11", "saturate", "creep_force", "creep_force_derivative",
     "creep_force_and_derivative", "creepage_from_force",
+    "creep_force_kernel", "creep_force_kernel_dn",
     "C11_POISSON", "C11_RATIO", "C11_A_LE_B", "C11_A_GT_B",
 ]
 
@@ -114,22 +121,6 @@ def _finite(value, name: str) -> np.ndarray:
         raise ValueError(
             f"{name} must be finite: {bad} non-finite value(s){shown}")
     return arr
-
-
-def _is_scalar(*values) -> bool:
-    """True if all values are plain numbers (float, int, numpy scalars)."""
-    for v in values:
-        if isinstance(v, bool) or not isinstance(v, (float, int, np.number)):
-            return False
-    return True
-
-
-def _finite_float(value, name: str) -> float:
-    """A plain number as a finite float; ValueError naming ``name``."""
-    x = float(value)
-    if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return x
 
 
 def _positive(value, name: str, unit: str) -> np.ndarray:
@@ -331,9 +322,6 @@ class HertzCoefficients:
 
     def force_from_approach(self, approach):
         """Normal force ``C_H max(approach, 0)^1.5``, N (approach in m)."""
-        if _is_scalar(approach, self.gamma):
-            d = _finite_float(approach, "approach")
-            return (max(d, 0.0) / self.gamma) ** 1.5
         d = _finite(approach, "approach")
         return _out(np.asarray((np.maximum(d, 0.0) / self.gamma) ** 1.5))
 
@@ -342,18 +330,12 @@ class HertzCoefficients:
 
         0 where ``normal_force <= 0`` (normal force in N).
         """
-        if _is_scalar(normal_force, self.gamma):
-            n = _finite_float(normal_force, "normal_force")
-            return 1.5 * math.cbrt(n) / self.gamma if n > 0.0 else 0.0
         n = _finite(normal_force, "normal_force")
         return _out(np.asarray(1.5 * np.cbrt(np.maximum(n, 0.0))
                                / self.gamma))
 
     def patch(self, normal_force) -> "HertzResult":
         """The :class:`HertzResult` for ``normal_force`` (N, <= 0: none)."""
-        if _is_scalar(normal_force, self.alpha, self.beta, self.gamma):
-            return _patch_scalar(_finite_float(normal_force, "normal_force"),
-                                 self.alpha, self.beta, self.gamma)
         return _patch(_finite(normal_force, "normal_force"), self.alpha,
                       self.beta, self.gamma)
 
@@ -492,14 +474,6 @@ def _patch(n: np.ndarray, alpha, beta, gamma) -> HertzResult:
                        _out(np.asarray(beta * n13)),
                        _out(np.asarray(gamma * n13 * n13)),
                        _out(np.asarray(1.5 / np.pi * n13 / (alpha * beta))))
-
-
-def _patch_scalar(n: float, alpha: float, beta: float,
-                  gamma: float) -> HertzResult:
-    """Scalar version of :func:`_patch` (plain floats, no numpy overhead)."""
-    n13 = math.cbrt(n) if n > 0.0 else 0.0
-    return HertzResult(alpha * n13, beta * n13, gamma * n13 * n13,
-                       1.5 / math.pi * n13 / (alpha * beta))
 
 
 def hertz_curvatures(normal_force, curvature_along, curvature_across,
@@ -691,13 +665,11 @@ class HertzTable:
 
     Cost (CPU time per call, numpy 2.4, Python 3.11, the 2-core build
     machine; wall time on a loaded machine can be twice that):
-    plain-number arguments take a pure-Python path -- ``coefficients``
-    ~4 us, ``hertz`` ~5 us, ``HertzCoefficients.force_from_approach``
-    ~1.5 us; arrays of 7 values (realisations) ~20 us and ~30 us; arrays of
-    1000 values ~45 us and ~70 us.  The exact routine costs ~130 us
-    (scalar) and ~2.8 ms (1000 values); building a table ~16 ms.  A
-    40,000-step passage spends ~0.2 s (scalar) to ~1.2 s (7 realisations)
-    in the table.
+    ``coefficients`` and ``hertz`` on arrays of 7 values (realisations)
+    ~20 us and ~30 us, on 1000 values ~45 us and ~70 us.  The exact routine
+    costs ~130 us (one value) and ~2.8 ms (1000 values); building a table
+    ~16 ms.  The time-domain kernel (:mod:`railcorr.passage`) interpolates
+    :attr:`nodes` itself, compiled.
     """
 
     def __init__(self, contact: Contact, wheel_radius: float,
@@ -729,9 +701,6 @@ class HertzTable:
         self._diff = np.diff(self.nodes, axis=0)
         self._diff.setflags(write=False)
         self._inv_step = 1.0 / self.log_step
-        # plain-Python copies for the scalar path
-        self._rows = [tuple(map(float, r)) for r in self.nodes]
-        self._drows = [tuple(map(float, r)) for r in self._diff]
 
     @property
     def curvature_nodes(self) -> np.ndarray:
@@ -745,25 +714,6 @@ class HertzTable:
                 f"{k[-1] * self.wheel_radius:.3g}], {self._n} nodes)")
 
     # -- curvature argument -------------------------------------------------
-
-    def _k_scalar(self, roughness_curvature, curvature_along_) -> float:
-        if curvature_along_ is not None:
-            if roughness_curvature is not None:
-                raise ValueError("give either roughness_curvature or "
-                                 "curvature_along, not both")
-            k = _finite_float(curvature_along_, "curvature_along")
-            if not k > 0.0:
-                raise ValueError(f"curvature_along must be positive (in "
-                                 f"1/m), got {curvature_along_!r}")
-            return k
-        rc = 0.0 if roughness_curvature is None else _finite_float(
-            roughness_curvature, "roughness_curvature")
-        k = 1.0 / self.wheel_radius - rc
-        if not k > 0.0:
-            raise ValueError(
-                "1/R - roughness_curvature must be positive (a trough "
-                "sharper than the wheel); floor it with floor_curvature")
-        return k
 
     def _k(self, roughness_curvature, curvature_along_) -> np.ndarray:
         """Curvature array; validated lazily in :meth:`_lookup`."""
@@ -792,20 +742,6 @@ class HertzTable:
                              f"got min {k.min()!r}")
 
     # -- interpolation ------------------------------------------------------
-
-    def _lookup_scalar(self, k: float) -> tuple:
-        """(alpha, beta, gamma, c11) at one curvature, plain floats."""
-        s = (math.log(k) - self.log_k0) * self._inv_step
-        if 0.0 <= s < self._n - 1:
-            i = int(s)
-            w = s - i
-            r = self._rows[i]
-            d = self._drows[i]
-            return (r[0] + w * d[0], r[1] + w * d[1], r[2] + w * d[2],
-                    r[3] + w * d[3])
-        co = hertz_coefficients(k, self.curvature_across, self.contact)
-        return (float(co.alpha), float(co.beta), float(co.gamma),
-                float(co.c11))
 
     def _lookup(self, k: np.ndarray, from_roughness: bool = False
                 ) -> np.ndarray:
@@ -856,12 +792,8 @@ class HertzTable:
         Returns
         -------
         HertzCoefficients
-            Plain floats for a scalar argument, arrays otherwise.
+            Numpy scalars for a scalar argument, arrays otherwise.
         """
-        if _is_scalar(*(v for v in (roughness_curvature, curvature_along)
-                        if v is not None)):
-            return HertzCoefficients(*self._lookup_scalar(
-                self._k_scalar(roughness_curvature, curvature_along)))
         v = self._lookup(self._k(roughness_curvature, curvature_along),
                          curvature_along is None)
         return HertzCoefficients(_out(v[..., 0]), _out(v[..., 1]),
@@ -883,13 +815,6 @@ class HertzTable:
         HertzResult
             a (along the rail), b (across), approach, p0.
         """
-        if _is_scalar(normal_force, *(
-                v for v in (roughness_curvature, curvature_along)
-                if v is not None)):
-            n = _finite_float(normal_force, "normal_force")
-            al, be, ga, _ = self._lookup_scalar(
-                self._k_scalar(roughness_curvature, curvature_along))
-            return _patch_scalar(n, al, be, ga)
         n = _finite(normal_force, "normal_force")
         v = self._lookup(self._k(roughness_curvature, curvature_along),
                          curvature_along is None)
@@ -968,41 +893,6 @@ def _c11_slender(g: np.ndarray, nu: float) -> np.ndarray:
     return 2.0 * np.pi / (lam * g) * (1.0 + (3.0 - math.log(4.0)) / lam)
 
 
-_G_LE_LIST = [float(v) for v in _G_LE]
-_C_LE_LIST = [[float(v) for v in row] for row in _C_LE]
-_G_GT_LIST = [float(v) for v in C11_RATIO]
-_C_GT_LIST = [[float(v) for v in row] for row in C11_A_GT_B]
-
-
-def _interp_scalar(x: float, xp: list, fp: list) -> float:
-    """np.interp for one point (xp ascending, constant beyond the ends)."""
-    if x <= xp[0]:
-        return fp[0]
-    if x >= xp[-1]:
-        return fp[-1]
-    j = bisect.bisect_right(xp, x) - 1
-    return fp[j] + (x - xp[j]) * (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
-
-
-def _c11_scalar(aob: float, nu: float) -> float:
-    """:func:`kalker_c11` for one positive a/b, in plain Python."""
-    w = (8.0 * (nu - 0.25) * (nu - 0.5), -16.0 * nu * (nu - 0.5),
-         8.0 * nu * (nu - 0.25))
-    if aob <= 1.0:
-        xp, table, g = _G_LE_LIST, _C_LE_LIST, aob
-    else:
-        xp, table, g = _G_GT_LIST, _C_GT_LIST, 1.0 / aob
-    inv = 0.0
-    for j in range(3):
-        inv += w[j] / _interp_scalar(g, xp, table[j])
-    c = 1.0 / inv
-    g0 = _G_GT_LIST[0]
-    if aob > 1.0 and g < g0:
-        c *= float(_c11_slender(np.asarray(g), nu)
-                   / _c11_slender(np.asarray(g0), nu))
-    return c
-
-
 def kalker_c11(a_over_b, poisson: float, slender: str = "asymptote"):
     """Kalker's linear longitudinal creep coefficient C11.
 
@@ -1055,15 +945,6 @@ def kalker_c11(a_over_b, poisson: float, slender: str = "asymptote"):
     if slender not in ("asymptote", "raise"):
         raise ValueError(f"slender = {slender!r} is not 'asymptote' or "
                          "'raise'")
-    if _is_scalar(a_over_b):
-        x = _finite_float(a_over_b, "a_over_b")
-        if not x > 0.0:
-            raise ValueError(f"a_over_b must be positive, got {a_over_b!r}")
-        if slender == "raise" and x > 1.0 / C11_RATIO[0]:
-            raise ValueError(
-                f"a_over_b = {x:.4g} gives b/a < 0.1, beyond Kalker's table "
-                "(slender='raise')")
-        return _c11_scalar(x, nu)
     aob = _positive(a_over_b, "a_over_b", "-")
     le = aob <= 1.0
     g = np.where(le, aob, 1.0 / aob)
@@ -1113,23 +994,9 @@ def saturate(linear_force, limit):
     ----------
     Shen, Hedrick & Elkins (1983).
     """
-    if _is_scalar(linear_force, limit):
-        return _she_scalar(_finite_float(linear_force, "linear_force"),
-                           _finite_float(limit, "limit"))[0]
     f = _finite(linear_force, "linear_force")
     lim = _finite(limit, "limit")
     return _out(_she(f, lim)[0])
-
-
-def _she_scalar(f: float, lim: float) -> tuple:
-    """SHE force and dF/dF_lin for plain floats."""
-    if not lim > 0.0:
-        return 0.0, 0.0
-    beta = abs(f) / lim
-    if beta > 3.0:
-        return math.copysign(lim, f), 0.0
-    u = 1.0 - beta / 3.0
-    return f * (1.0 - beta / 3.0 + beta * beta / 27.0), u * u
 
 
 def _she(f: np.ndarray, lim: np.ndarray):
@@ -1146,6 +1013,83 @@ def _she(f: np.ndarray, lim: np.ndarray):
     u = 1.0 - b3 / 3.0
     force = np.copysign(np.maximum(lim, 0.0) * b3 * (u + b3 * b3 / 27.0), f)
     return force, u * u
+
+
+# The numba twin of _she for compiled kernels (railcorr.passage): the same
+# law for one contact, written out in plain floats; a test binds the two.
+# numba caches a kernel per file: after editing these, clear the kernels'
+# caches (__pycache__/*.nbi, *.nbc of railcorr.passage) or touch passage.py.
+
+@_njit
+def creep_force_kernel(creepage, kc, limit):
+    """Creep force and ``dF/dgamma`` of one contact, compiled (numba).
+
+    The Shen-Hedrick-Elkins law of :func:`creep_force` for plain floats,
+    for kernels compiled with numba (without numba, plain Python).
+
+    Parameters
+    ----------
+    creepage : float, -
+        Longitudinal creepage ``gamma``.
+    kc : float, N
+        Kalker's linear stiffness ``G a b C11`` (<= 0: no contact).
+    limit : float, N
+        Friction limit ``mu N`` (<= 0: no contact).
+
+    Returns
+    -------
+    force : float, N
+        ``F = F_lin (1 - beta/3 + beta^2/27)`` with ``F_lin = kc gamma``,
+        ``beta = |F_lin| / limit``; ``limit sign(F_lin)`` for beta >= 3;
+        0 without contact.
+    derivative : float, N
+        ``dF/dgamma = kc (1 - beta/3)^2`` (0 beyond beta = 3 and without
+        contact).
+    """
+    if limit <= 0.0 or kc <= 0.0:
+        return 0.0, 0.0
+    f = kc * creepage
+    beta = abs(f) / limit
+    if beta >= 3.0:
+        return math.copysign(limit, f), 0.0
+    s = 1.0 - beta / 3.0 + beta * beta / 27.0
+    # F = f * s(beta); dF/dgamma = kc * (s + beta * ds/dbeta)
+    ds = -1.0 / 3.0 + 2.0 * beta / 27.0
+    return f * s, kc * (s + beta * ds)
+
+
+@_njit
+def creep_force_kernel_dn(creepage, kc, limit, n):
+    """``dF/dN`` of :func:`creep_force_kernel` at fixed creepage, compiled.
+
+    With the patch growing with the load, ``kc ~ N^(2/3)`` and
+    ``limit = mu N``: ``dF/dN = (F_lin / N) (2/3 s - beta s'(beta) / 3)``,
+    ``s = 1 - beta/3 + beta^2/27``; ``limit sign(F_lin) / N`` for
+    beta >= 3; 0 without contact.
+
+    Parameters
+    ----------
+    creepage : float, -
+    kc : float, N
+        ``G a b C11`` at the load ``n``.
+    limit : float, N
+        ``mu n``.
+    n : float, N
+        Normal force (<= 0: no contact).
+
+    Returns
+    -------
+    float, -
+    """
+    if limit <= 0.0 or kc <= 0.0 or n <= 0.0:
+        return 0.0
+    f = kc * creepage
+    beta = abs(f) / limit
+    if beta >= 3.0:
+        return math.copysign(limit / n, f)
+    s = 1.0 - beta / 3.0 + beta * beta / 27.0
+    ds = -1.0 / 3.0 + 2.0 * beta / 27.0
+    return (f / n) * (2.0 / 3.0 * s - beta * ds / 3.0)
 
 
 def _creep_prepare(creepage, normal_force, a, b, c: Contact, c11):
@@ -1186,26 +1130,6 @@ def _creep_prepare(creepage, normal_force, a, b, c: Contact, c11):
     return lin, k, lim
 
 
-def _creep_scalar(creepage, normal_force, a, b, c: Contact, c11) -> tuple:
-    """Creepage, linear stiffness k = G a b C11 and mu N, plain floats."""
-    gam = _finite_float(creepage, "creepage")
-    n = _finite_float(normal_force, "normal_force")
-    aa = _finite_float(a, "a")
-    bb = _finite_float(b, "b")
-    if aa < 0.0 or bb < 0.0:
-        raise ValueError("semi-axes a and b must be >= 0 (m)")
-    if not (n > 0.0 and aa > 0.0 and bb > 0.0):
-        return gam, 0.0, 0.0
-    if c11 is None:
-        c11v = _c11_scalar(aa / bb, c.poisson)
-    else:
-        c11v = _finite_float(c11, "c11")
-        if not c11v > 0.0:
-            raise ValueError(f"c11 must be positive, got {c11!r}")
-    g_mod = c.youngs_modulus / (2.0 * (1.0 + c.poisson))
-    return gam, g_mod * aa * bb * c11v, c.friction * n
-
-
 def creep_force_and_derivative(creepage, normal_force, a, b,
                                contact: Contact, c11=None):
     """Saturated longitudinal creep force and its derivative dF/dgamma.
@@ -1221,11 +1145,6 @@ def creep_force_and_derivative(creepage, normal_force, a, b,
         beta <= 3, 0 beyond (and 0 without contact).
     """
     c = _contact(contact)
-    if _is_scalar(creepage, normal_force, a, b) and (
-            c11 is None or _is_scalar(c11)):
-        gam, k, lim = _creep_scalar(creepage, normal_force, a, b, c, c11)
-        force, slope = _she_scalar(k * gam, lim)
-        return force, k * slope
     lin, k, lim = _creep_prepare(creepage, normal_force, a, b, c, c11)
     force, slope = _she(lin, lim)
     return _out(force), _out(k * slope)
@@ -1265,10 +1184,9 @@ def creep_force(creepage, normal_force, a, b, contact: Contact, c11=None):
 
     Notes
     -----
-    Plain-number arguments take a pure-Python path (~3.5 us CPU time with
-    ``c11`` given, ~5 us without); arrays broadcast together (7 values:
-    ~40 us with ``c11`` given, ~90 us without -- pass the table's C11 in a
-    time loop).
+    Arguments broadcast together (7 values: ~40 us CPU time with ``c11``
+    given, ~90 us without -- pass the table's C11 in a time loop).  The
+    compiled kernels take :func:`creep_force_kernel`, the same law.
 
     References
     ----------
