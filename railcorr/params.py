@@ -26,6 +26,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from railcorr import checks
+
 __all__ = [
     "Rail", "Pad", "Sleeper", "Ballast", "Track", "Wheelset", "Contact",
     "Wear", "Traffic",
@@ -50,8 +52,11 @@ def to_kmh(speed: float) -> float:
 
 def _p(default: Any, unit: str, doc: str, lo: float = 0.0, hi: float = INF,
        lo_incl: bool = False, hi_incl: bool = True,
-       omit_default: bool = False) -> Any:
+       omit_default: bool = False, allow_inf: bool = False) -> Any:
     """A dataclass field carrying its unit, description and allowed range.
+
+    A field is finite unless ``allow_inf`` (then ``+inf`` is in its range,
+    shown as ``(0, inf]``); ``hi_incl`` concerns a finite ``hi`` only.
 
     ``omit_default``: a field added after results were first cached; at its
     default (which reproduces the model before the field existed) it is left
@@ -60,36 +65,34 @@ def _p(default: Any, unit: str, doc: str, lo: float = 0.0, hi: float = INF,
     """
     return field(default=default, metadata={
         "unit": unit, "doc": doc, "range": (lo, hi, lo_incl, hi_incl),
-        "omit_default": omit_default})
-
-
-def _range_text(lo: float, hi: float, lo_incl: bool, hi_incl: bool) -> str:
-    left = "[" if lo_incl else "("
-    right = "]" if hi_incl and hi != INF else ")"
-    return f"{left}{lo:g}, {hi:g}{right}"
+        "allow_inf": allow_inf, "omit_default": omit_default})
 
 
 class _Validated:
-    """Mixin: check every numeric field against its metadata range."""
+    """Mixin: check every numeric field against its metadata range.
+
+    Each value is stored as a Python ``float`` or ``int``
+    (:func:`railcorr.checks.number`), so a numpy scalar gives the same
+    parameter record (and hash) as the plain number.
+    """
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):  # type: ignore[arg-type]
             rng = f.metadata.get("range")
             if rng is None:
                 continue
-            value = getattr(self, f.name)
             name = f"{type(self).__name__}.{f.name}"
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(
-                    f"{name} must be a number, got {value!r}")
             lo, hi, lo_incl, hi_incl = rng
-            ok = not math.isnan(value)
-            ok = ok and (value >= lo if lo_incl else value > lo)
-            ok = ok and (value <= hi if hi_incl else value < hi)
-            if not ok:
-                raise ValueError(
-                    f"{name} = {value!r} {f.metadata['unit']} is outside the "
-                    f"allowed range {_range_text(*rng)} {f.metadata['unit']}")
+            value = getattr(self, f.name)
+            if f.type == "int":
+                value = checks.whole(name, value, lo, hi,
+                                     unit=f.metadata["unit"])
+            else:
+                value = checks.number(
+                    name, value, lo, hi, lo_open=not lo_incl,
+                    hi_open=not hi_incl, allow_inf=f.metadata["allow_inf"],
+                    unit=f.metadata["unit"])
+            object.__setattr__(self, f.name, value)
 
 
 @dataclass(frozen=True)
@@ -195,25 +198,13 @@ class Track(_Validated):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        for fname in ("n_bays", "elements_per_bay"):
-            value = getattr(self, fname)
-            if int(value) != value:
-                raise ValueError(
-                    f"Track.{fname} must be a whole number, got {value!r}")
         for fname, cls in (("rail", Rail), ("pad", Pad), ("sleeper", Sleeper),
                            ("ballast", Ballast)):
-            if not isinstance(getattr(self, fname), cls):
-                raise ValueError(
-                    f"Track.{fname} must be a {cls.__name__}, got "
-                    f"{type(getattr(self, fname)).__name__}")
-        if self.end_condition not in END_CONDITIONS:
-            raise ValueError(
-                f"Track.end_condition = {self.end_condition!r} is not one of "
-                f"{END_CONDITIONS}")
-        if self.pad_model not in PAD_MODELS:
-            raise ValueError(
-                f"Track.pad_model = {self.pad_model!r} is not one of "
-                f"{PAD_MODELS}")
+            checks.instance(f"Track.{fname}", getattr(self, fname), cls,
+                            cls.__name__)
+        checks.choice("Track.end_condition", self.end_condition,
+                      END_CONDITIONS)
+        checks.choice("Track.pad_model", self.pad_model, PAD_MODELS)
         if self.pad.length >= self.sleeper.spacing:
             raise ValueError(
                 f"Pad.length = {self.pad.length!r} m must be shorter than "
@@ -227,12 +218,9 @@ class Track(_Validated):
             raise ValueError(
                 "Track.sleeper_spacings must be a sequence of distances in m "
                 f"(or empty for a regular track), got {gaps!r}")
-        try:
-            gaps = tuple(float(g) for g in gaps)
-        except (TypeError, ValueError):
-            raise ValueError(
-                "Track.sleeper_spacings must hold numbers (m), got "
-                f"{self.sleeper_spacings!r}") from None
+        gaps = tuple(float(checks.number(f"Track.sleeper_spacings[{j}]", g,
+                                         unit="m"))
+                     for j, g in enumerate(gaps))
         object.__setattr__(self, "sleeper_spacings", gaps)
         if not gaps:
             return
@@ -249,14 +237,15 @@ class Track(_Validated):
         s = self.sleeper.spacing
         lo, hi = max(0.5 * s, self.pad.length), 1.5 * s
         for j, g in enumerate(gaps):
-            if not (math.isfinite(g) and lo < g <= hi):
+            try:
+                checks.number(f"Track.sleeper_spacings[{j}]", g, lo, hi,
+                              lo_open=True, unit="m")
+            except ValueError as exc:
                 why = (" (pads of neighbouring sleepers would overlap)"
                        if g <= self.pad.length else "")
                 raise ValueError(
-                    f"Track.sleeper_spacings[{j}] = {g!r} m is outside the "
-                    f"allowed range ({lo:g}, {hi:g}] m (between "
-                    f"max(0.5 x Sleeper.spacing, Pad.length) and 1.5 x "
-                    f"Sleeper.spacing){why}")
+                    f"{exc} (between max(0.5 x Sleeper.spacing, Pad.length) "
+                    f"and 1.5 x Sleeper.spacing){why}") from None
 
     @property
     def regular(self) -> bool:
@@ -347,16 +336,20 @@ class Wheelset(_Validated):
 class Contact(_Validated):
     """Wheel-rail contact: elastic constants, friction, transverse radii.
 
-    A transverse radius of ``inf`` is a flat (cylindrical) profile.
+    A transverse radius of ``inf`` is a flat (cylindrical) profile; every
+    other field is finite.  Both radii flat (a line contact) is refused by
+    :func:`railcorr.contact.hertz`.
     """
 
     youngs_modulus: float = _p(210e9, "Pa", "Young's modulus of both bodies")
     poisson: float = _p(0.30, "-", "Poisson's ratio", lo=0.0, hi=0.5,
                         lo_incl=True, hi_incl=False)
     friction: float = _p(0.40, "-", "friction coefficient mu", hi=2.0)
-    rail_crown_radius: float = _p(0.30, "m", "rail head transverse radius")
+    rail_crown_radius: float = _p(0.30, "m", "rail head transverse radius "
+                                  "(inf: a flat head)", allow_inf=True)
     wheel_transverse_radius: float = _p(INF, "m",
-                                        "wheel tread transverse radius")
+                                        "wheel tread transverse radius "
+                                        "(inf: a flat tread)", allow_inf=True)
 
 
 @dataclass(frozen=True)
@@ -394,10 +387,8 @@ class Traffic(_Validated):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not isinstance(self.wheelset, Wheelset):
-            raise ValueError(
-                f"Traffic.wheelset must be a Wheelset, got "
-                f"{type(self.wheelset).__name__}")
+        checks.instance("Traffic.wheelset", self.wheelset, Wheelset,
+                        "Wheelset")
 
     @property
     def speed_kmh(self) -> float:

@@ -48,7 +48,7 @@ def test_irregular_spacings_are_validated():
     with pytest.raises(ValueError, match="must be even"):
         dataclasses.replace(SMALL, elements_per_bay=9,
                             sleeper_spacings=(0.6,) * 11)
-    with pytest.raises(ValueError, match="hold numbers"):
+    with pytest.raises(ValueError, match=r"sleeper_spacings\[0\] must be a number"):
         dataclasses.replace(SMALL, sleeper_spacings=("a",) * 11)
 
 
