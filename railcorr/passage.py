@@ -68,12 +68,13 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse.linalg as spla
 
+from railcorr import checks
 from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
 from railcorr import wear as wr
 from railcorr.params import (CONTACT, WEAR, Contact, Track, Wear, Wheelset,
-                             kmh)
+                             kmh, to_kmh)
 
 try:  # the compiled kernel; without numba the fast solver runs interpreted
     import numba
@@ -85,7 +86,8 @@ except ImportError:  # pragma: no cover
         return f
 
 __all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
-           "startup_transient",
+           "startup_transient", "max_time_step", "DT_MAX",
+           "DT_STEPS_PER_WAVELENGTH", "DT_SHORTEST_WAVELENGTH",
            "evaluation_window", "contact_period", "element_flexibility"]
 
 
@@ -177,24 +179,34 @@ class Numerics:
     wear_dx: float = 0.5e-3
 
     def __post_init__(self):
-        checks = [("dt", self.dt, 0, 1e-3), ("run_in_bays", self.run_in_bays, 0, 20),
-                  ("taper_bays", self.taper_bays, -1e-12, self.run_in_bays + 1e-12),
-                  ("run_out", self.run_out, 0, 5),
-                  ("averaging_window", self.averaging_window, 0, 0.01),
-                  ("curvature_floor", self.curvature_floor, 0, 1),
-                  ("wear_dx", self.wear_dx, 0, 0.01)]
-        for name, value, lo, hi in checks:
-            if not (isinstance(value, (int, float)) and lo < value <= hi):
-                raise ValueError(
-                    f"Numerics.{name} = {value!r} is outside the allowed range "
-                    f"({lo:g}, {hi:g}]")
-        if int(self.evaluated_bays) != self.evaluated_bays or self.evaluated_bays < 1:
-            raise ValueError(f"Numerics.evaluated_bays = {self.evaluated_bays!r} "
-                             "must be a whole number >= 1")
-        if self.f_max_hz is not None and not (
-                isinstance(self.f_max_hz, (int, float)) and self.f_max_hz > 100):
-            raise ValueError(f"Numerics.f_max_hz = {self.f_max_hz!r} Hz must be "
-                             "None (all modes) or > 100 Hz")
+        def put(name, value):
+            object.__setattr__(self, name, value)
+
+        for name, lo, hi, unit in (("dt", 0, 1e-3, "s"),
+                                   ("run_in_bays", 0, 20, "bays"),
+                                   ("run_out", 0, 5, "m"),
+                                   ("averaging_window", 0, 0.01, "s"),
+                                   ("curvature_floor", 0, 1, "-"),
+                                   ("wear_dx", 0, 0.01, "m")):
+            put(name, checks.number(f"Numerics.{name}", getattr(self, name),
+                                    lo, hi, lo_open=True, unit=unit))
+        put("taper_bays", checks.number(
+            "Numerics.taper_bays", self.taper_bays, 0, self.run_in_bays,
+            unit="bays"))
+        put("evaluated_bays", checks.whole(
+            "Numerics.evaluated_bays", self.evaluated_bays, 1, 2000))
+        if self.f_max_hz is not None:
+            put("f_max_hz", checks.number(
+                "Numerics.f_max_hz (None: all modes)", self.f_max_hz, 100,
+                1e7, lo_open=True, unit="Hz"))
+        for name in ("enrich_elements", "rail_surface_velocity",
+                     "contact_shift", "roughness_curvature",
+                     "curvature_in_stiffness", "contact_speed"):
+            put(name, checks.flag(f"Numerics.{name}", getattr(self, name)))
+        if not isinstance(self.wear_offset, str):
+            put("wear_offset", checks.number(
+                "Numerics.wear_offset ('carter', 'none' or a fraction of a)",
+                self.wear_offset, -1, 1))
         wr.wear_offset(self.wear_offset, np.zeros(1), np.zeros(1), np.ones(1), 1.0)
 
 
@@ -223,6 +235,81 @@ def contact_period(wheelset: Wheelset, contact: Contact = CONTACT) -> float:
     """Period of the wheel mass on the linearised static Hertz spring, s."""
     k = hz.hertz_stiffness(wheelset.static_load, wheelset.wheel_radius, contact)
     return 2.0 * math.pi * math.sqrt(wheelset.wheel_mass / float(k))
+
+
+# --------------------------------------------------------------------------
+# The time-step rule
+# --------------------------------------------------------------------------
+
+#: Shortest roughness wavelength the rule protects, m (the 10 mm band).
+DT_SHORTEST_WAVELENGTH = 0.010
+#: Time steps the wheel takes over that wavelength, at least.
+DT_STEPS_PER_WAVELENGTH = 12
+#: Longest time step at any speed, s.
+DT_MAX = 40e-6
+
+
+def max_time_step(speed_kmh: float,
+                  averaging_window: float = wr.AVERAGING_WINDOW) -> float:
+    """The longest time step that keeps the wear accurate at a speed, s.
+
+    The rule, checked when a passage is set up (:func:`simulate`):
+
+    1. ``v dt <= DT_SHORTEST_WAVELENGTH / DT_STEPS_PER_WAVELENGTH``: at
+       least 12 steps while the wheel runs over the 10 mm wavelength at the
+       running speed ``v``;
+    2. ``dt <= DT_MAX`` = 40 us at any speed;
+    3. the averaging window (the paper's 0.2 ms mean) is a whole number of
+       steps, so that the window averaged is the one asked for.
+
+    Its accuracy target: the wear spectrum of one passage within 0.5 dB of
+    the one at dt = 5 us in every 1/3-octave band from 10 to 100 mm.
+    Measured on the 20-bay Silent Track, ICM-III wheelset, one realisation
+    of the initial spectrum, 4 evaluated bays, 10-225 km/h: the steps the
+    rule allows stay within 0.3 dB.  Beyond it the error grows fast: at
+    130 km/h 0.8 dB at 50 us, 2-3 dB at 100 us, 9-12 dB at 200 us; at
+    20 km/h, where 12 steps per wavelength still hold, 3 dB at 100 us
+    (hence the cap); a window of a fractional number of steps (rounded to
+    a whole one) shifts the 10 mm band by up to 0.9 dB at 130 km/h
+    (dt = 30 us: 7 steps, 0.21 ms).  The default ``dt`` = 10 us satisfies
+    the rule up to 300 km/h.  ``tests/test_passage.py`` shows the error
+    against dt.
+
+    Parameters
+    ----------
+    speed_kmh : float, km/h
+        Running speed, in (0, 500].
+    averaging_window : float, s
+        :attr:`Numerics.averaging_window`.
+
+    Returns
+    -------
+    float, s
+        The largest dt of the rule: ``averaging_window / n`` for the
+        smallest whole ``n`` that meets 1 and 2.
+    """
+    v = kmh(checks.number("speed_kmh", speed_kmh, 0, 500, lo_open=True,
+                          unit="km/h"))
+    window = checks.number("averaging_window", averaging_window, 0, 0.01,
+                           lo_open=True, unit="s")
+    dt = min(DT_MAX, DT_SHORTEST_WAVELENGTH / (DT_STEPS_PER_WAVELENGTH * v))
+    return window / math.ceil(window / dt * (1 - 1e-9))
+
+
+def _check_time_step(numerics, speed):
+    """The time-step rule of :func:`max_time_step`; ValueError if broken."""
+    dt, window = numerics.dt, numerics.averaging_window
+    dt_max = max_time_step(to_kmh(speed), window)
+    steps = window / dt
+    if dt > dt_max * (1 + 1e-9) or abs(steps - round(steps)) > 1e-6 * steps:
+        raise ValueError(
+            f"Numerics.dt = {dt:g} s breaks the time-step rule at "
+            f"{to_kmh(speed):g} km/h: allowed dt <= {dt_max:.3g} s (at least "
+            f"{DT_STEPS_PER_WAVELENGTH} steps over the "
+            f"{DT_SHORTEST_WAVELENGTH * 1e3:g} mm wavelength, at most "
+            f"{DT_MAX * 1e6:g} us) and the averaging window "
+            f"{window * 1e3:g} ms a whole number of steps (it is "
+            f"{steps:.4g}); see railcorr.passage.max_time_step")
 
 
 # --------------------------------------------------------------------------
@@ -489,6 +576,7 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
             f"stiffness: the wheel on the linearised Hertz spring has a "
             f"period of {period:.3g} s; allowed dt <= {period / 20:.3g} s "
             "(20 steps per period)")
+    _check_time_step(numerics, speed)
     if numerics.averaging_window < numerics.dt:
         raise ValueError(
             f"Numerics.averaging_window = {numerics.averaging_window:g} s is "
@@ -1210,19 +1298,18 @@ def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
     faded in over the first ``taper_bays`` of the run-in.  Loss of contact
     gives ``N = 0`` and ``F = 0`` (counted in ``diagnostics``).
     """
-    if solver not in ("fast", "reference"):
-        raise ValueError(f"solver = {solver!r} is not one of 'fast', "
-                         "'reference'")
-    if not isinstance(profile, rough.Profile):
-        raise ValueError("profile must be a railcorr.roughness.Profile, got "
-                         f"{type(profile).__name__}")
+    checks.choice("solver", solver, ("fast", "reference"))
+    checks.instance("track", track, Track)
+    checks.instance("wheelset", wheelset, Wheelset)
+    checks.instance("profile", profile, rough.Profile)
+    checks.instance("contact", contact, Contact)
+    checks.instance("wear", wear, Wear)
+    checks.instance("numerics", numerics, Numerics)
     if speed_kmh is None:
         speed = wheelset.nominal_speed
     else:
-        if not (np.isfinite(speed_kmh) and 0 < speed_kmh <= 500):
-            raise ValueError(f"speed_kmh = {speed_kmh!r} km/h is outside the "
-                             "allowed range (0, 500] km/h")
-        speed = kmh(float(speed_kmh))
+        speed = kmh(float(checks.number("speed_kmh", speed_kmh, 0, 500,
+                                        lo_open=True, unit="km/h")))
     if (solver == "fast" and numerics.f_max_hz is not None
             and not track.regular):
         raise ValueError(

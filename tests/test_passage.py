@@ -197,6 +197,43 @@ def test_time_step_convergence():
     assert np.abs(s[0] - s[1]).max() < 0.5
 
 
+def test_wear_error_against_time_step(monkeypatch):
+    """The time-step rule (passage.max_time_step) keeps the wear of every
+    band within 0.5 dB of dt = 5 us; coarser steps, allowed until the rule
+    existed, are dBs off in the 10 mm band, and are now refused."""
+    prof = _rough(TRACK)
+    v = 130.0
+
+    def wear(dt):
+        res = passage.simulate(TRACK, WHEEL, prof, speed_kmh=v,
+                               numerics=dataclasses.replace(SHORT, dt=dt))
+        return passage.wear_spectrum([res], lambda_min_m=0.010,
+                                     lambda_max_m=0.100)
+
+    ref = wear(5e-6)
+    allowed = passage.max_time_step(v)
+    # 12 steps over 10 mm at 130 km/h: 23.1 us, 0.2 ms / 9 steps = 22.2 us
+    assert allowed == pytest.approx(0.2e-3 / 9)
+    assert np.abs(wear(allowed) - ref).max() < 0.5
+    with pytest.raises(ValueError, match=r"Numerics.dt = 0.0001 s .* 130 km/h"
+                                         r".*allowed dt <= 2.22e-05 s"):
+        wear(1e-4)
+    with pytest.raises(ValueError, match=r"window 0.2 ms a whole number of "
+                                         r"steps \(it is 6.667\)"):
+        wear(3e-5)
+    # what the rule protects against: lift it and dt = 0.1 ms is dBs off
+    monkeypatch.setattr(passage, "DT_STEPS_PER_WAVELENGTH", 1)
+    monkeypatch.setattr(passage, "DT_MAX", 1e-3)
+    err = (wear(1e-4) - ref).abs()
+    assert err.loc[rough.band_centre(0.010)] > 1.5
+    # the default step is valid at every speed the dashboard offers
+    from railcorr import dashboard
+    monkeypatch.undo()
+    top = dashboard.CONTROLS["speed_kmh"].hi + \
+        dashboard.CONTROLS["speed_spread_kmh"].hi
+    assert passage.Numerics().dt <= passage.max_time_step(top)
+
+
 def test_mesh_passing_artefact_is_small():
     """The force from a load crossing elements (v/Le) is >= 10 dB below the
     roughness-induced force in every band; the artefact is what changes
