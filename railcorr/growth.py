@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from railcorr import checks
 from railcorr import passage as psg
 from railcorr import roughness as rough
 from railcorr import wear as wr
@@ -101,19 +102,38 @@ class GrowthResult:
         return (self.spectra.iloc[:, -1] - self.spectra.iloc[:, 0]) / total
 
 
+#: Longest run :func:`grow` takes, years (the range of the linear model's
+#: ``years`` too, :func:`railcorr.linear.growth_rate`).
+MAX_YEARS = 100.0
+
+
 def _check(traffic, n_realisations, n_steps, years):
     if isinstance(traffic, Traffic):
         traffic = [traffic]
+    if isinstance(traffic, (str, bytes)) or not hasattr(traffic, "__iter__"):
+        raise checks.InputTypeError(
+            "traffic must be a Traffic or a non-empty list of Traffic, got "
+            f"{traffic!r}")
     traffic = list(traffic)
     if not traffic or not all(isinstance(t, Traffic) for t in traffic):
         raise ValueError("traffic must be a Traffic or a non-empty list of "
                          "Traffic")
-    for name, v in (("n_realisations", n_realisations), ("n_steps", n_steps)):
-        if int(v) != v or v < 1:
-            raise ValueError(f"{name} = {v!r} must be a whole number >= 1")
-    if not (np.isfinite(years) and years > 0):
-        raise ValueError(f"years = {years!r} must be > 0")
+    checks.whole("n_realisations", n_realisations, 1, 1000)
+    checks.whole("n_steps", n_steps, 1, 10_000)
+    checks.number("years", years, 0, MAX_YEARS, lo_open=True, unit="years")
     return traffic
+
+
+def _check_run(track, seed, executor, numerics, contact, wear):
+    """The other arguments of :func:`grow` (and of the sweeps)."""
+    checks.instance("track", track, Track)
+    if executor is not None and not isinstance(executor, cf.Executor):
+        checks.choice("executor (or a concurrent.futures.Executor)",
+                      executor, ("process", "serial"))
+    checks.instance("numerics", numerics, psg.Numerics)
+    checks.instance("contact", contact, Contact)
+    checks.instance("wear", wear, Wear)
+    return checks.seed("seed", seed)
 
 
 def _one_realisation(args):
@@ -235,7 +255,9 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
     GrowthResult
     """
     traffic = _check(traffic, n_realisations, n_steps, years)
+    seed = _check_run(track, seed, executor, numerics, contact, wear)
     spectrum = rough.initial_spectrum() if initial is None else initial
+    rough._check_spectrum(spectrum, "initial")
     jobs = _jobs(track, traffic, spectrum, n_realisations, n_steps, years,
                  seed, numerics, contact, wear, n_per_band, lambda_min_m,
                  lambda_max_m)
@@ -272,21 +294,30 @@ def run_jobs(jobs, executor="process", progress=True, tracks=(),
             max_workers=min(len(jobs), os.cpu_count() or 1))
     elif executor in (None, "serial"):
         executor = _Serial()
-    try:
-        futures = [executor.submit(_one_realisation, job) for job in jobs]
-        bar = None
-        if progress:
-            from tqdm.auto import tqdm
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
 
-            bar = tqdm(total=len(futures), desc=desc, unit="realisation")
-        for fut in cf.as_completed(futures):
-            fut.result()
-            if bar is not None:
-                bar.update(1)
-        if bar is not None:
-            bar.close()
+        bar = tqdm(total=len(jobs), desc=desc, unit="realisation")
+    try:
+        if isinstance(executor, _Serial):
+            # one job at a time, so that the bar moves as each one ends
+            futures = []
+            for job in jobs:
+                futures.append(executor.submit(_one_realisation, job))
+                futures[-1].result()
+                if bar is not None:
+                    bar.update(1)
+        else:
+            futures = [executor.submit(_one_realisation, job) for job in jobs]
+            for fut in cf.as_completed(futures):
+                fut.result()
+                if bar is not None:
+                    bar.update(1)
         return [f.result() for f in futures]   # in job order
     finally:
+        if bar is not None:
+            bar.close()
         if own is not None:
             own.shutdown()
 

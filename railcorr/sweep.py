@@ -24,6 +24,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
+from railcorr import checks
 from railcorr import growth as gr
 from railcorr import passage as psg
 from railcorr import roughness as rough
@@ -71,6 +72,9 @@ class Variant:
         if isinstance(traffic, Traffic):
             traffic = (traffic,)
         object.__setattr__(self, "traffic", tuple(traffic))
+        object.__setattr__(self, "value",
+                           checks.number("Variant.value", self.value,
+                                         unit=self.unit))
         gr._check(self.traffic, 1, 1, 1.0)
         if not isinstance(self.track, Track):
             raise ValueError("Variant.track must be a railcorr.params.Track, "
@@ -99,6 +103,13 @@ def _check_variants(variants):
     if not variants or not all(isinstance(v, Variant) for v in variants):
         raise ValueError("variants must be a non-empty list of "
                          "railcorr.sweep.Variant")
+    labels = [v.label for v in variants]
+    twice = sorted({lab for lab in labels if labels.count(lab) > 1})
+    if twice:
+        raise ValueError(
+            f"variants share the label(s) {', '.join(map(repr, twice))}: the "
+            "sweep tables group by label, so they would be merged; give each "
+            "variant its own label")
     return variants
 
 
@@ -135,6 +146,8 @@ def run(variants: Sequence[Variant], *, initial: pd.Series | None = None,
         share their initial profiles across variants).
     """
     variants = _check_variants(variants)
+    seed = gr._check_run(variants[0].track, seed, executor, numerics,
+                         contact, variants[0].wear)
     o = _options(initial, n_realisations, n_steps, years, seed, numerics,
                  contact, n_per_band, lambda_min_m, lambda_max_m)
     jobs, owner = [], []

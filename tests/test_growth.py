@@ -59,6 +59,67 @@ def test_bad_growth_inputs_are_refused():
         growth.grow(TRACK, params.PASSENGER_TRAFFIC, years=-1.0, **KW)
 
 
+@pytest.mark.parametrize("kw, match", [
+    (dict(seed=1.5), "seed must be a whole number"),
+    (dict(seed="0"), "seed must be a whole number"),
+    (dict(seed=-1), r"seed = -1 is outside the allowed range \[0, "),
+    (dict(executor="threads"), "executor .* 'threads' is not one of"),
+    (dict(years=1e6), r"years = 1000000.0 years is outside .* \(0, 100\]"),
+    (dict(years=float("inf")), "years = inf"),
+    (dict(n_realisations=True), "n_realisations must be a number"),
+    (dict(numerics=None), "numerics must be a railcorr.passage.Numerics"),
+    (dict(wear=params.CONTACT), "wear must be a railcorr.params.Wear"),
+])
+def test_wrong_types_and_overreach_are_refused_before_any_work(kw, match):
+    args = {**KW, **kw}
+    with pytest.raises(ValueError, match=match):
+        growth.grow(TRACK, params.PASSENGER_TRAFFIC, **args)
+
+
+def test_wheelset_none_is_refused_naming_it():
+    with pytest.raises(TypeError, match="Traffic.wheelset must be a Wheelset"):
+        params.Traffic(wheelset=None)
+    with pytest.raises(TypeError, match="wheelset must be a railcorr.params"):
+        passage.simulate(TRACK, None, None)
+
+
+def test_numpy_seed_gives_the_plain_seed_record():
+    a = growth.grow(TRACK, params.PASSENGER_TRAFFIC, seed=np.int64(3),
+                    wear=params.Wear(coefficient=0.0),
+                    **{**KW, "n_realisations": 1})
+    assert a.record["seeds"] == [3]
+    assert growth.parameter_hash(a.record) == growth.parameter_hash(
+        growth.grow(TRACK, params.PASSENGER_TRAFFIC, seed=3,
+                    wear=params.Wear(coefficient=0.0),
+                    **{**KW, "n_realisations": 1}).record)
+
+
+def test_serial_progress_advances_as_each_realisation_ends(monkeypatch):
+    events = []
+
+    class Bar:
+        def __init__(self, total, **kw):
+            events.append(("bar", total))
+
+        def update(self, n):
+            events.append(("update", n))
+
+        def close(self):
+            events.append(("close",))
+
+    def job(args):
+        events.append(("job", args))
+        return args
+
+    import tqdm.auto
+    monkeypatch.setattr(tqdm.auto, "tqdm", Bar)
+    monkeypatch.setattr(growth, "_one_realisation", job)
+    out = growth.run_jobs([0, 1, 2], executor="serial", progress=True)
+    assert out == [0, 1, 2]
+    assert events == [("bar", 3), ("job", 0), ("update", 1), ("job", 1),
+                      ("update", 1), ("job", 2), ("update", 1), ("close",)]
+
+
 def test_cache_is_reused_only_when_valid(tmp_path):
     kw = dict(KW, directory=tmp_path)
     a = growth.cached_grow("case", TRACK, params.FREIGHT_TRAFFIC, **kw)

@@ -250,6 +250,17 @@ def test_sweep_refuses_bad_input():
         sweep.run([], executor="serial")
     with pytest.raises(ValueError, match="Variant.track"):
         sweep.Variant("x", 1.0, "-", "track", params.PASSENGER_TRAFFIC)
+    with pytest.raises(ValueError, match="Variant.value = nan"):
+        sweep.Variant("x", float("nan"), "-", SWEEP_TRACK,
+                      params.PASSENGER_TRAFFIC)
+    a = sweep.Variant("pad", 1.0, "-", SWEEP_TRACK, params.PASSENGER_TRAFFIC,
+                      label="same")
+    b = sweep.Variant("pad", 2.0, "-", SWEEP_TRACK, params.PASSENGER_TRAFFIC,
+                      label="same")
+    with pytest.raises(ValueError, match="share the label.*'same'"):
+        sweep.run([a, b], executor="serial", progress=False)
+    with pytest.raises(ValueError, match="executor"):
+        sweep.run([a], executor="threads", progress=False)
 
 
 def test_committed_full_fidelity_sweeps_match_the_current_catalogue():
