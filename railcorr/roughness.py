@@ -49,6 +49,8 @@ from typing import Iterable, Sequence
 import numpy as np
 import pandas as pd
 
+from railcorr import checks
+
 from railcorr.data import data_path
 
 __all__ = [
@@ -124,11 +126,7 @@ def _nominal_mm(n: np.ndarray) -> np.ndarray:
 
 
 def _check_positive(name: str, value: float) -> float:
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a positive finite number, got "
-                         f"{value!r}")
-    return value
+    return float(checks.number(name, value, 0.0, lo_open=True, unit="m"))
 
 
 def bands(lambda_min_m: float = 0.010,
@@ -259,28 +257,66 @@ def _spectrum(centres: np.ndarray, levels: np.ndarray) -> pd.Series:
                      name="level_db")
 
 
+#: Wavelengths a spectrum may hold, m: 1 mm to 1 m (an index in mm, 10 to
+#: 100 "m", is refused with a hint).
+WAVELENGTH_RANGE_M = (1e-3, 1.0)
+#: Levels a roughness spectrum may hold, dB re 1 um (a band of 1 nm to
+#: 1 mm rms; the paper's spectra lie within -20 ... +20 dB).
+LEVEL_RANGE_DB = (-60.0, 60.0)
+
+
 def _check_spectrum(spectrum: pd.Series, name: str = "spectrum",
-                    empty_bands: bool = False) -> pd.DataFrame:
+                    empty_bands: bool = False,
+                    level_range=LEVEL_RANGE_DB) -> pd.DataFrame:
     """Validate a spectrum; return its rows of :func:`bands` with ``level_db``.
 
+    The index must hold exact band centres in m within
+    :data:`WAVELENGTH_RANGE_M`; the levels must be finite dB re 1 um within
+    ``level_range`` (default :data:`LEVEL_RANGE_DB`, the range of a
+    roughness; ``None``: any finite level, e.g. a wear spectrum).
     ``empty_bands=True`` accepts -inf levels (a band without power, as
     :func:`band_levels` reports it).
     """
     if not isinstance(spectrum, pd.Series):
-        raise ValueError(f"{name} must be a pandas Series of band levels "
-                         f"(dB re 1 um) indexed by wavelength in m, got "
-                         f"{type(spectrum).__name__}")
+        raise checks.InputTypeError(
+            f"{name} must be a pandas Series of band levels (dB re 1 um) "
+            f"indexed by wavelength in m, got {type(spectrum).__name__}")
     if len(spectrum) == 0:
         raise ValueError(f"{name} is empty: it has no band levels")
-    levels = np.asarray(spectrum.to_numpy(), dtype=float)
+    try:
+        levels = np.asarray(spectrum.to_numpy(), dtype=float)
+        wl = np.asarray(spectrum.index, dtype=float)
+    except (TypeError, ValueError):
+        raise checks.InputTypeError(
+            f"{name} must hold numbers: levels in dB re 1 um indexed by "
+            "wavelength in m") from None
+    if not np.all(np.isfinite(wl) & (wl > 0)):
+        raise ValueError(f"{name} index must hold positive wavelengths in m")
+    lo, hi = WAVELENGTH_RANGE_M
+    out = (wl < lo * (1 - 1e-9)) | (wl > hi * (1 + 1e-9))
+    if out.any():
+        bad = float(wl[out][0])
+        hint = (" -- it looks like millimetres: index the spectrum by "
+                "wavelength in m" if bad > hi and np.all(wl >= 1.0) else "")
+        raise ValueError(
+            f"{name} index {bad:.6g} m is outside the allowed wavelength "
+            f"range [{lo * 1e3:g} mm, {hi:g} m]{hint}")
     ok = np.isfinite(levels) | (empty_bands & (levels == -np.inf))
     if not np.all(ok):
         bad = spectrum.index[~ok][0]
-        raise ValueError(f"{name} has a non-finite level at wavelength "
+        raise ValueError(f"{name} has a non-finite level "
+                         f"{float(levels[~ok][0])!r} dB at wavelength "
                          f"{float(bad):.5g} m")
-    wl = np.asarray(spectrum.index, dtype=float)
-    if not np.all(np.isfinite(wl) & (wl > 0)):
-        raise ValueError(f"{name} index must hold positive wavelengths in m")
+    if level_range is not None:
+        lo_db, hi_db = level_range
+        out = np.isfinite(levels) & ((levels < lo_db) | (levels > hi_db))
+        if out.any():
+            i = int(np.flatnonzero(out)[0])
+            raise ValueError(
+                f"{name} level {float(levels[i]):g} dB re 1 um at wavelength "
+                f"{float(wl[i]):.5g} m is outside the allowed range "
+                f"[{lo_db:g}, {hi_db:g}] dB re 1 um (levels in dB re 1 um, "
+                "not um or m)")
     n = np.array([_band_number(v) for v in wl])
     centre = _centre(n)
     off = np.abs(wl / centre - 1.0) > 1e-9
@@ -372,6 +408,13 @@ def spectrum_from_table(wavelength_mm: Sequence[float],
         if not (math.isfinite(w) and w > 0):
             raise ValueError(f"wavelength_mm[{i}] = {float(w)} is not a "
                              "positive finite number")
+        lo_mm, hi_mm = (1e3 * v_ for v_ in WAVELENGTH_RANGE_M)
+        if not lo_mm * (1 - _SNAP_TOLERANCE) <= w <= hi_mm * (
+                1 + _SNAP_TOLERANCE):
+            hint = " (given in m? the table is in mm)" if w < lo_mm else ""
+            raise ValueError(f"wavelength_mm[{i}] = {float(w):g} mm is "
+                             f"outside the allowed range [{lo_mm:g}, "
+                             f"{hi_mm:g}] mm{hint}")
         if not math.isfinite(v):
             raise ValueError(f"level_db[{i}] = {float(v)} (at {w:g} mm) is "
                              "not finite")
@@ -440,7 +483,7 @@ def average_spectra(spectra: Sequence[pd.Series]) -> pd.Series:
     if not spectra:
         raise ValueError("spectra is empty: nothing to average")
     first = spectra[0]
-    _check_spectrum(first, "spectra[0]", empty_bands=True)
+    _check_spectrum(first, "spectra[0]", empty_bands=True, level_range=None)
     for i, s in enumerate(spectra[1:], start=1):
         if not isinstance(s, pd.Series) or not s.index.equals(first.index):
             raise ValueError(f"spectra[{i}] is not on the same bands as "
@@ -809,6 +852,14 @@ def band_levels(x, r=None, *, lambda_min_m: float = 0.010,
             f"least {need:.4g} m (or lower lambda_max_m)")
     _check_nyquist(table, dx, "the profile's spacing dx")
     y = np.array(prof.r, dtype=float)
+    # a huge (or tiny) profile is scaled by a power of two, exactly, so that
+    # its squares neither overflow (inf - inf = NaN levels) nor underflow;
+    # within 1e-100 .. 1e100 m nothing is scaled (results unchanged)
+    peak = float(np.max(np.abs(y)))
+    exponent = 0
+    if peak > 1e100 or 0.0 < peak < 1e-100:
+        exponent = math.frexp(peak)[1]
+        y = np.ldexp(y, -exponent)
     if detrend == "linear":
         t = np.arange(n) - (n - 1) / 2.0
         y -= y.mean() + t * (t @ y) / (t @ t)
@@ -833,6 +884,8 @@ def band_levels(x, r=None, *, lambda_min_m: float = 0.010,
     mean_square = cum[i_hi] - cum[i_lo]
     with np.errstate(divide="ignore"):
         level = 10.0 * np.log10(mean_square / R_REF ** 2)
+    if exponent:
+        level = level + 20.0 * exponent * math.log10(2.0)
     return _spectrum(table["centre_m"].to_numpy(), level)
 
 
@@ -1231,9 +1284,22 @@ def read_profile_csv(path: str | os.PathLike) -> Profile:
         is dropped or resampled.
     """
     path = Path(path)
+    try:
+        return _read_profile_csv(path)
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not a UTF-8 text file ({exc.reason} at "
+                         f"byte {exc.start})") from None
+
+
+#: Largest |value| a profile CSV may hold per column (``roughness_um`` in um:
+#: 10 mm is no roughness; ``x_m`` in m).
+_CSV_LIMITS = {"x_m": 1e4, "roughness_um": 1e4}
+
+
+def _read_profile_csv(path: Path) -> Profile:
     rows, lines = [], []
     header = None
-    with open(path, newline="", encoding="utf-8") as fh:
+    with open(path, newline="", encoding="utf-8-sig") as fh:
         for lineno, row in enumerate(csv.reader(fh), start=1):
             if not row or (len(row) == 1 and not row[0].strip()):
                 continue
@@ -1261,6 +1327,13 @@ def read_profile_csv(path: str | os.PathLike) -> Profile:
                 if not math.isfinite(v):
                     raise ValueError(f"{path}: line {lineno}: {col} value "
                                      f"{text.strip()!r} is not finite")
+                if abs(v) > _CSV_LIMITS[col]:
+                    unit = "m" if col == "x_m" else "um"
+                    raise ValueError(
+                        f"{path}: line {lineno}: {col} value {text.strip()!r}"
+                        f" is outside the allowed range [-{_CSV_LIMITS[col]:g},"
+                        f" {_CSV_LIMITS[col]:g}] {unit} (is the column in "
+                        f"{unit}, as its header says?)")
                 values.append(v)
             rows.append(values)
             lines.append(lineno)

@@ -53,7 +53,7 @@ def test_bands_are_the_en15610_base10_series():
 def test_bands_refuse_reversed_limits():
     with pytest.raises(ValueError, match="lambda_min_m .* longer than"):
         rg.bands(0.1, 0.01)
-    with pytest.raises(ValueError, match="lambda_min_m must be a positive"):
+    with pytest.raises(ValueError, match=r"lambda_min_m = -0.01 m is outside the allowed range \(0, inf\)"):
         rg.bands(-0.01, 0.1)
 
 
@@ -414,3 +414,46 @@ def test_steep_spectra_leak_through_the_rectangular_window():
     hann = rg.band_levels(p, window="hann") - target
     assert box.iloc[-1] > 0.5
     assert hann.iloc[4:].abs().max() < 0.1
+
+
+def test_spectra_in_the_wrong_units_or_levels_are_refused():
+    s = rg.initial_spectrum()
+    with pytest.raises(ValueError, match="looks like millimetres"):
+        rg.synthesize(s.set_axis(s.index * 1e3), length_m=1.0)
+    with pytest.raises(ValueError, match=r"level 1011.1 dB .* \[-60, 60\]"):
+        rg.synthesize(s + 1000.0, length_m=1.0)
+    with pytest.raises(ValueError, match="non-finite level nan"):
+        rg.synthesize(s.where(s.index > 0.02), length_m=1.0)
+    with pytest.raises(ValueError, match=r"given in m\? the table is in mm"):
+        rg.spectrum_from_table([0.010, 0.100], [1.0, 2.0])
+    with pytest.raises(TypeError, match="pandas Series"):
+        rg.synthesize(s.to_numpy(), length_m=1.0)
+    # a wear spectrum (-110 dB) may still be averaged
+    assert np.isfinite(rg.average_spectra([s - 120.0, s - 110.0])).all()
+
+
+def test_band_levels_of_a_huge_or_tiny_profile_stay_finite():
+    x = np.arange(0.0, 2.0, 0.5e-3)
+    sine = np.sin(2 * np.pi * x / 0.02)
+    ref = rg.band_levels(x, 1e-6 * sine)
+    for scale in (1e150, 1e300, 1e-200):
+        lv = rg.band_levels(x, scale * sine)
+        assert np.isfinite(lv).all()
+        np.testing.assert_allclose(lv - ref, 20 * np.log10(scale / 1e-6),
+                                   atol=1e-6)
+
+
+def test_profile_csv_files_are_checked_and_named(tmp_path):
+    good = "x_m,roughness_um\n0.0,1.0\n0.0005,2.0\n0.001,3.0\n"
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + good.encode())
+    np.testing.assert_allclose(rg.read_profile_csv(bom).r, [1e-6, 2e-6, 3e-6])
+    bad = tmp_path / "latin1.csv"
+    bad.write_bytes(good.replace("1.0", "1.0 \xb5m").encode("latin-1"))
+    with pytest.raises(ValueError, match=r"latin1.csv: not a UTF-8"):
+        rg.read_profile_csv(bad)
+    metres = tmp_path / "metres.csv"
+    metres.write_text(good.replace("2.0", "20000.0"))
+    with pytest.raises(ValueError, match=r"metres.csv: line 3: roughness_um "
+                                         r"value '20000.0' is outside"):
+        rg.read_profile_csv(metres)
