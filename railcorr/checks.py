@@ -80,13 +80,19 @@ def _unit(unit: str) -> str:
     return f" {unit}" if unit and unit != "-" else ""
 
 
-def _real(name: str, value, rng: str, unit: str):
-    """``value`` as a Python int or float; InputTypeError if not a number."""
+def _real(name: str, value, rng, unit: str):
+    """``value`` as a Python int or float; InputTypeError if not a number.
+
+    ``rng`` is the range text, or a function that makes it (only on error).
+    """
     v = value
+    if type(v) is float:            # the common case, at once
+        return v
     if isinstance(v, np.ndarray) and v.ndim == 0:
         v = v[()]
     if isinstance(v, (bool, np.bool_)) or not isinstance(
             v, (numbers.Real, np.integer, np.floating)):
+        rng = rng() if callable(rng) else rng
         raise InputTypeError(f"{name} must be a number in {rng}{_unit(unit)}, "
                              f"got {value!r} ({type(value).__name__})")
     if isinstance(v, (numbers.Integral, np.integer)):
@@ -129,8 +135,10 @@ def number(name: str, value, lo=-math.inf, hi=math.inf, *, lo_open=False,
     ValueError
         NaN, infinite where not allowed, or outside the range.
     """
-    rng = range_text(lo, hi, lo_open=lo_open, hi_open=hi_open,
-                     allow_inf=allow_inf)
+    def rng():
+        return range_text(lo, hi, lo_open=lo_open, hi_open=hi_open,
+                          allow_inf=allow_inf)
+
     v = _real(name, value, rng, unit)
     # an int beyond the float range is as good as infinite
     huge = isinstance(v, int) and abs(v) > _FLOAT_MAX
@@ -142,7 +150,7 @@ def number(name: str, value, lo=-math.inf, hi=math.inf, *, lo_open=False,
                                                    else v <= hi)
     if not ok:
         raise ValueError(f"{name} = {_shown(v)}{_unit(unit)} is outside the "
-                         f"allowed range {rng}{_unit(unit)}")
+                         f"allowed range {rng()}{_unit(unit)}")
     return v
 
 
@@ -212,13 +220,14 @@ def instance(name: str, value, cls, what: str | None = None):
 
 
 def array(name: str, values, lo=-math.inf, hi=math.inf, *, lo_open=False,
-          hi_open=False, unit: str = "") -> np.ndarray:
+          hi_open=False, unit: str = "", what: str = "numbers") -> np.ndarray:
     """A non-empty 1-D float array (a scalar becomes one element), each
     element finite and within the range; the error names the first bad one.
+    ``what`` names the elements in the messages ("frequencies").
     """
     rng = range_text(lo, hi, lo_open=lo_open, hi_open=hi_open)
     if isinstance(values, (str, bytes)):
-        raise InputTypeError(f"{name} must be an array of numbers in "
+        raise InputTypeError(f"{name} must be an array of {what} in "
                              f"{rng}{_unit(unit)}, got {values!r}")
     try:
         a = np.atleast_1d(np.asarray(values))
@@ -226,10 +235,10 @@ def array(name: str, values, lo=-math.inf, hi=math.inf, *, lo_open=False,
             raise TypeError
         a = a.astype(float)
     except (TypeError, ValueError):
-        raise InputTypeError(f"{name} must be an array of numbers in "
+        raise InputTypeError(f"{name} must be an array of {what} in "
                              f"{rng}{_unit(unit)}, got {values!r}") from None
     if a.ndim != 1 or a.size == 0:
-        raise ValueError(f"{name} must be a non-empty 1-D array of numbers "
+        raise ValueError(f"{name} must be a non-empty 1-D array of {what} "
                          f"in {rng}{_unit(unit)}; got shape {a.shape}")
     ok = np.isfinite(a)
     ok &= (a > lo) if lo_open else (a >= lo)

@@ -83,6 +83,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import elliprd, elliprf
 
+from railcorr import checks
 from railcorr.params import Contact
 
 __all__ = [
@@ -124,14 +125,6 @@ def _is_scalar(*values) -> bool:
     return True
 
 
-def _finite_float(value, name: str) -> float:
-    """A plain number as a finite float; ValueError naming ``name``."""
-    x = float(value)
-    if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return x
-
-
 def _positive(value, name: str, unit: str) -> np.ndarray:
     """Finite and strictly positive, as a float array."""
     arr = _finite(value, name)
@@ -143,33 +136,18 @@ def _positive(value, name: str, unit: str) -> np.ndarray:
 
 def _radius(value, name: str) -> float:
     """A radius: positive, ``inf`` allowed (flat); returns its curvature."""
-    try:
-        r = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if math.isnan(r) or r <= 0.0:
-        raise ValueError(f"{name} = {value!r} m must be positive "
-                         "(inf for a flat profile)")
+    r = checks.number(f"{name} (inf: a flat profile)", value, 0.0,
+                      lo_open=True, allow_inf=True, unit="m")
     return 0.0 if math.isinf(r) else 1.0 / r
 
 
 def _wheel_radius(value) -> float:
-    try:
-        r = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"wheel_radius must be a number, got {value!r}") from None
-    if not (math.isfinite(r) and r > 0.0):
-        raise ValueError(f"wheel_radius = {value!r} m must be positive and "
-                         "finite")
-    return r
+    return float(checks.number("wheel_radius", value, 0.0, lo_open=True,
+                               unit="m"))
 
 
 def _contact(contact) -> Contact:
-    if not isinstance(contact, Contact):
-        raise ValueError("contact must be a railcorr.params.Contact, got "
-                         f"{type(contact).__name__}")
-    return contact
+    return checks.instance("contact", contact, Contact)
 
 
 def _out(arr: np.ndarray):
@@ -332,7 +310,7 @@ class HertzCoefficients:
     def force_from_approach(self, approach):
         """Normal force ``C_H max(approach, 0)^1.5``, N (approach in m)."""
         if _is_scalar(approach, self.gamma):
-            d = _finite_float(approach, "approach")
+            d = float(checks.number("approach", approach))
             return (max(d, 0.0) / self.gamma) ** 1.5
         d = _finite(approach, "approach")
         return _out(np.asarray((np.maximum(d, 0.0) / self.gamma) ** 1.5))
@@ -343,7 +321,7 @@ class HertzCoefficients:
         0 where ``normal_force <= 0`` (normal force in N).
         """
         if _is_scalar(normal_force, self.gamma):
-            n = _finite_float(normal_force, "normal_force")
+            n = float(checks.number("normal_force", normal_force))
             return 1.5 * math.cbrt(n) / self.gamma if n > 0.0 else 0.0
         n = _finite(normal_force, "normal_force")
         return _out(np.asarray(1.5 * np.cbrt(np.maximum(n, 0.0))
@@ -352,8 +330,9 @@ class HertzCoefficients:
     def patch(self, normal_force) -> "HertzResult":
         """The :class:`HertzResult` for ``normal_force`` (N, <= 0: none)."""
         if _is_scalar(normal_force, self.alpha, self.beta, self.gamma):
-            return _patch_scalar(_finite_float(normal_force, "normal_force"),
-                                 self.alpha, self.beta, self.gamma)
+            return _patch_scalar(
+                float(checks.number("normal_force", normal_force)),
+                self.alpha, self.beta, self.gamma)
         return _patch(_finite(normal_force, "normal_force"), self.alpha,
                       self.beta, self.gamma)
 
@@ -751,13 +730,13 @@ class HertzTable:
             if roughness_curvature is not None:
                 raise ValueError("give either roughness_curvature or "
                                  "curvature_along, not both")
-            k = _finite_float(curvature_along_, "curvature_along")
+            k = float(checks.number("curvature_along", curvature_along_))
             if not k > 0.0:
                 raise ValueError(f"curvature_along must be positive (in "
                                  f"1/m), got {curvature_along_!r}")
             return k
-        rc = 0.0 if roughness_curvature is None else _finite_float(
-            roughness_curvature, "roughness_curvature")
+        rc = 0.0 if roughness_curvature is None else float(
+            checks.number("roughness_curvature", roughness_curvature))
         k = 1.0 / self.wheel_radius - rc
         if not k > 0.0:
             raise ValueError(
@@ -886,7 +865,7 @@ class HertzTable:
         if _is_scalar(normal_force, *(
                 v for v in (roughness_curvature, curvature_along)
                 if v is not None)):
-            n = _finite_float(normal_force, "normal_force")
+            n = float(checks.number("normal_force", normal_force))
             al, be, ga, _ = self._lookup_scalar(
                 self._k_scalar(roughness_curvature, curvature_along))
             return _patch_scalar(n, al, be, ga)
@@ -1056,7 +1035,7 @@ def kalker_c11(a_over_b, poisson: float, slender: str = "asymptote"):
         raise ValueError(f"slender = {slender!r} is not 'asymptote' or "
                          "'raise'")
     if _is_scalar(a_over_b):
-        x = _finite_float(a_over_b, "a_over_b")
+        x = float(checks.number("a_over_b", a_over_b))
         if not x > 0.0:
             raise ValueError(f"a_over_b must be positive, got {a_over_b!r}")
         if slender == "raise" and x > 1.0 / C11_RATIO[0]:
@@ -1114,8 +1093,8 @@ def saturate(linear_force, limit):
     Shen, Hedrick & Elkins (1983).
     """
     if _is_scalar(linear_force, limit):
-        return _she_scalar(_finite_float(linear_force, "linear_force"),
-                           _finite_float(limit, "limit"))[0]
+        return _she_scalar(float(checks.number("linear_force", linear_force)),
+                           float(checks.number("limit", limit)))[0]
     f = _finite(linear_force, "linear_force")
     lim = _finite(limit, "limit")
     return _out(_she(f, lim)[0])
@@ -1188,10 +1167,10 @@ def _creep_prepare(creepage, normal_force, a, b, c: Contact, c11):
 
 def _creep_scalar(creepage, normal_force, a, b, c: Contact, c11) -> tuple:
     """Creepage, linear stiffness k = G a b C11 and mu N, plain floats."""
-    gam = _finite_float(creepage, "creepage")
-    n = _finite_float(normal_force, "normal_force")
-    aa = _finite_float(a, "a")
-    bb = _finite_float(b, "b")
+    gam = float(checks.number("creepage", creepage))
+    n = float(checks.number("normal_force", normal_force))
+    aa = float(checks.number("a", a))
+    bb = float(checks.number("b", b))
     if aa < 0.0 or bb < 0.0:
         raise ValueError("semi-axes a and b must be >= 0 (m)")
     if not (n > 0.0 and aa > 0.0 and bb > 0.0):
@@ -1199,7 +1178,7 @@ def _creep_scalar(creepage, normal_force, a, b, c: Contact, c11) -> tuple:
     if c11 is None:
         c11v = _c11_scalar(aa / bb, c.poisson)
     else:
-        c11v = _finite_float(c11, "c11")
+        c11v = float(checks.number("c11", c11))
         if not c11v > 0.0:
             raise ValueError(f"c11 must be positive, got {c11!r}")
     g_mod = c.youngs_modulus / (2.0 * (1.0 + c.poisson))

@@ -195,6 +195,7 @@ import numpy as np
 import pandas as pd
 from scipy.linalg import lapack
 
+from railcorr import checks
 from railcorr import contact as hz
 from railcorr import params
 from railcorr import passage as psg
@@ -262,33 +263,8 @@ class Receptances:
     g_el: np.ndarray
 
 
-def _check_freqs(freqs_hz) -> np.ndarray:
-    try:
-        f = np.atleast_1d(np.asarray(freqs_hz, dtype=float))
-    except (TypeError, ValueError):
-        raise ValueError("freqs_hz must be an array of frequencies in Hz, "
-                         "allowed range (0, inf) Hz") from None
-    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f) & (f > 0)):
-        raise ValueError("freqs_hz must be a non-empty 1-D array of finite "
-                         "frequencies in the allowed range (0, inf) Hz")
-    return f
-
-
-def _whole(name, value, lo, hi, alternative=""):
-    """``value`` as an int in ``[lo, hi]``, or a ValueError naming ``name``."""
-    try:
-        ok = (not isinstance(value, bool) and int(value) == value
-              and lo <= value <= hi)
-    except (TypeError, ValueError):
-        ok = False
-    if not ok:
-        raise ValueError(f"{name} = {value!r} must be {alternative}a whole "
-                         f"number in [{lo}, {hi}]")
-    return int(value)
-
-
 def _check_positions(n_positions) -> int:
-    return _whole("n_positions", n_positions, 1, 64)
+    return checks.whole("n_positions", n_positions, 1, 64)
 
 
 def bay_positions(track: Track, n_positions: int = 8):
@@ -590,7 +566,7 @@ def receptances(track: Track, freqs_hz, n_positions: int = 8
     the whole model.  Cost: ~0.1 ms per frequency for the 50-bay model.
     """
     n_positions = _check_positions(n_positions)
-    f = _check_freqs(freqs_hz)
+    f = trk._check_freqs(freqs_hz)
     model = trk.build(track)
     offsets, xs = bay_positions(track, n_positions)
     dofs, nw, npsi = model.rail_shape(xs)
@@ -723,13 +699,11 @@ def operating_point(wheelset: Wheelset, contact: Contact = CONTACT,
     OperatingPoint
     """
     n0 = wheelset.static_load
-    f0 = (wheelset.traction_per_wheel if traction_force is None
-          else float(traction_force))
     mu = contact.friction
-    if not (np.isfinite(f0) and 0.0 <= f0 < mu * n0):
-        raise ValueError(
-            f"traction_force = {f0!r} N is outside the allowed range "
-            f"[0, {mu * n0:g}) N (below the friction limit mu N)")
+    f0 = float(checks.number(
+        "traction_force (below the friction limit mu N)",
+        wheelset.traction_per_wheel if traction_force is None
+        else traction_force, 0.0, mu * n0, hi_open=True, unit="N"))
     k0 = 1.0 / wheelset.wheel_radius
     ky = hz.curvature_sum_across(contact)
     co = hz.hertz_coefficients(k0, ky, contact)
@@ -776,44 +750,26 @@ def operating_point(wheelset: Wheelset, contact: Contact = CONTACT,
 # --------------------------------------------------------------------------
 
 def _check_speed(speed_kmh) -> float:
-    try:
-        v = float(speed_kmh)
-    except (TypeError, ValueError):
-        raise ValueError(f"speed_kmh = {speed_kmh!r} must be a number in "
-                         "(0, 500] km/h") from None
-    if not (math.isfinite(v) and 0 < v <= 500):
-        raise ValueError(f"speed_kmh = {speed_kmh!r} km/h is outside the "
-                         "allowed range (0, 500] km/h")
-    return kmh(v)
+    return kmh(checks.number("speed_kmh", speed_kmh, 0, 500, lo_open=True,
+                             unit="km/h"))
 
 
 def _check_wavelengths(wavelengths_m) -> np.ndarray:
     if wavelengths_m is None:
         return rough.bands(0.010, 0.100)["centre_m"].to_numpy()
-    try:
-        wl = np.atleast_1d(np.asarray(wavelengths_m, dtype=float))
-    except (TypeError, ValueError):
-        raise ValueError("wavelengths_m must be an array of wavelengths in "
-                         "m, allowed range [0.002, 2] m") from None
-    if wl.ndim != 1 or wl.size == 0 or not np.all(
-            np.isfinite(wl) & (wl >= 0.002) & (wl <= 2.0)):
-        raise ValueError("wavelengths_m must be a non-empty 1-D array of "
-                         "wavelengths in the allowed range [0.002, 2] m")
-    return wl
+    return checks.array("wavelengths_m", wavelengths_m, 0.002, 2.0, unit="m",
+                        what="wavelengths")
 
 
 def _check_numerics(numerics):
-    if not isinstance(numerics, psg.Numerics):
-        raise ValueError("numerics must be a railcorr.passage.Numerics, got "
-                         f"{type(numerics).__name__}")
-    return numerics
+    return checks.instance("numerics", numerics, psg.Numerics)
 
 
 def _check_harmonics(harmonics):
     if harmonics is None:
         return None
-    return _whole("harmonics", harmonics, 0, 12,
-                  alternative="None (frozen positions) or ")
+    return checks.whole("harmonics (None: frozen positions)", harmonics, 0,
+                        12)
 
 
 def _averaging_factor(omega, numerics):
@@ -991,18 +947,10 @@ def _solve_harmonic(k, speed, track, wheelset, op, numerics, wear, contact,
 def _case(track, wheelset, speed_kmh, contact, wear, traction_force,
           n_positions, numerics):
     """Validated inputs of one (track, wheelset, speed) case."""
-    if not isinstance(track, Track):
-        raise ValueError(f"track must be a railcorr.params.Track, got "
-                         f"{type(track).__name__}")
-    if not isinstance(wheelset, Wheelset):
-        raise ValueError(f"wheelset must be a railcorr.params.Wheelset, got "
-                         f"{type(wheelset).__name__}")
-    if not isinstance(contact, Contact):
-        raise ValueError("contact must be a railcorr.params.Contact, got "
-                         f"{type(contact).__name__}")
-    if not isinstance(wear, Wear):
-        raise ValueError("wear must be a railcorr.params.Wear, got "
-                         f"{type(wear).__name__}")
+    checks.instance("track", track, Track)
+    checks.instance("wheelset", wheelset, Wheelset)
+    checks.instance("contact", contact, Contact)
+    checks.instance("wear", wear, Wear)
     speed = _check_speed(speed_kmh)
     n_positions = _check_positions(n_positions)
     numerics = _check_numerics(numerics)
@@ -1205,7 +1153,7 @@ def _band_nodes(centres, n_points):
 
 
 def _check_points(n_points) -> int:
-    return _whole("n_points", n_points, 1, 256)
+    return checks.whole("n_points", n_points, 1, 256)
 
 
 def _band_index(kappa, centres):
@@ -1272,9 +1220,7 @@ def _field_harmonics(track, wheelset, speed, k, op, contact, wear,
 
 def _spectrum_arg(spectrum, name):
     spec = rough.initial_spectrum() if spectrum is None else spectrum
-    if not isinstance(spec, pd.Series) or spec.empty:
-        raise ValueError(f"{name} must be a band spectrum (pandas.Series, dB "
-                         "re 1 um, indexed by band centre in m)")
+    rough._check_spectrum(spec, name)
     centres = np.array([rough.band_centre(w) for w in spec.index])
     return spec, centres
 
@@ -1418,14 +1364,8 @@ def _traffic_list(traffic):
 
 
 def _check_years(years) -> float:
-    try:
-        years = float(years)
-    except (TypeError, ValueError):
-        years = float("nan")
-    if not (math.isfinite(years) and 0 < years <= 100):
-        raise ValueError(f"years = {years!r} is outside the allowed range "
-                         "(0, 100] years")
-    return years
+    return float(checks.number("years", years, 0, 100, lo_open=True,
+                               unit="years"))
 
 
 def growth_rate(track: Track, traffic, *, initial: pd.Series | None = None,

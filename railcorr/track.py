@@ -105,6 +105,7 @@ import scipy.sparse as sp
 from scipy.linalg import lapack
 from scipy.sparse.linalg import eigsh
 
+from railcorr import checks
 from railcorr.params import Rail, Track
 
 __all__ = [
@@ -661,24 +662,9 @@ def _shape_at(x, node_x, rail, dofs_w, dofs_psi):
 
 
 def _check_freqs(freqs_hz) -> np.ndarray:
-    try:
-        f = np.asarray(freqs_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(
-            "freqs_hz must be an array of frequencies in Hz, allowed range "
-            f"(0, inf) Hz; got {freqs_hz!r}") from None
-    f = np.atleast_1d(f)
-    if f.ndim != 1 or f.size == 0:
-        raise ValueError(
-            "freqs_hz must be a non-empty 1-D array of frequencies in Hz "
-            f"(allowed range (0, inf) Hz); got shape {f.shape}")
-    bad = ~np.isfinite(f) | (f <= 0)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(
-            f"freqs_hz[{i}] = {float(f[i])!r} Hz is outside the allowed range "
-            "(0, inf) Hz (frequencies must be finite and positive)")
-    return f
+    """A non-empty 1-D array of finite frequencies in (0, inf) Hz."""
+    return checks.array("freqs_hz", freqs_hz, 0.0, lo_open=True, unit="Hz",
+                        what="frequencies")
 
 
 def _to_bands(A: sp.spmatrix, kl: int) -> np.ndarray:
@@ -889,10 +875,7 @@ def build(track: Track) -> TrackModel:
     Paper Sect. 4 and Fig. 2; element after Przemieniecki (1968) and
     Friedman & Kosmatka (1993).
     """
-    if not isinstance(track, Track):
-        raise ValueError(
-            "track must be a railcorr.params.Track, got "
-            f"{type(track).__name__}")
+    checks.instance("track", track, Track)
     a = _assemble(track, int(track.n_bays), track.end_condition)
     n_full = a["n_full"]
     free_mask = np.ones(n_full, dtype=bool)
@@ -1083,10 +1066,10 @@ def resonances(track: Track, f_min_hz: float = 10.0, f_max_hz: float = 2000.0,
     Paper Sect. 4 (first resonance ~70 Hz, second ~1000 Hz, pinned-pinned
     990 Hz, low receptance near the sleepers ~1200 Hz); MODEL.md Sect. 1.
     """
-    for name, value in (("f_min_hz", f_min_hz), ("f_max_hz", f_max_hz),
-                        ("step_hz", step_hz)):
-        if not (np.isfinite(value) and value > 0):
-            raise ValueError(f"{name} = {value!r} Hz must be finite and > 0")
+    f_min_hz, f_max_hz, step_hz = (
+        checks.number(name, value, 0.0, lo_open=True, unit="Hz")
+        for name, value in (("f_min_hz", f_min_hz), ("f_max_hz", f_max_hz),
+                            ("step_hz", step_hz)))
     if f_max_hz <= f_min_hz + 4 * step_hz:
         raise ValueError(
             f"f_max_hz = {f_max_hz!r} Hz must exceed f_min_hz = {f_min_hz!r} "
@@ -1349,10 +1332,8 @@ def pinned_pinned_frequency(rail: Rail, spacing: float,
     ----------
     Timoshenko, Young & Weaver (1974) Ch. 5; paper Sect. 4 (990 Hz).
     """
-    if not (np.isfinite(spacing) and spacing > 0):
-        raise ValueError(f"spacing = {spacing!r} m must be finite and > 0 m")
-    if int(mode) != mode or mode < 1:
-        raise ValueError(f"mode = {mode!r} must be a whole number >= 1")
+    spacing = checks.number("spacing", spacing, 0.0, lo_open=True, unit="m")
+    mode = checks.whole("mode", mode, 1)
     k = mode * np.pi / spacing
     EI, GA = rail.bending_stiffness, rail.shear_stiffness
     m, J = rail.mass_per_length, rail.rotary_inertia
@@ -1488,9 +1469,8 @@ def modes(track: Track, f_max_hz: float) -> Modes:
     -------
     Modes
     """
-    if not (f_max_hz > 0):   # also refuses NaN
-        raise ValueError(f"f_max_hz = {f_max_hz!r} Hz is outside the allowed "
-                         "range (0, inf] Hz")
+    f_max_hz = checks.number("f_max_hz", f_max_hz, 0.0, lo_open=True,
+                             allow_inf=True, unit="Hz")
     model = build(track)
     n = model.n_dof
     w2max = (2.0 * np.pi * f_max_hz) ** 2

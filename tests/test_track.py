@@ -318,7 +318,7 @@ def test_bad_parameters_are_refused():
     (np.array([]), "non-empty"),
     ([10.0, 0.0], r"freqs_hz\[1\] = 0.0 Hz is outside the allowed range"),
     ([-5.0], "outside the allowed range"),
-    ([10.0, np.nan], "finite and positive"),
+    ([10.0, np.nan], r"freqs_hz\[1\] = nan Hz is outside the allowed range \(0, inf\)"),
     ([[1.0, 2.0]], "1-D"),
     ("abc", "array of frequencies"),
 ])
