@@ -34,6 +34,7 @@ J. Nocedal and S.J. Wright, *Numerical Optimization*, 2nd ed., Springer,
 from __future__ import annotations
 
 import dataclasses
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,6 +44,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
+from railcorr import checks
 from railcorr.params import Track
 from railcorr.track import Position, mobility
 
@@ -86,6 +88,16 @@ _EXAMPLE_FREQS = dict(f_min_hz=20.0, f_max_hz=3000.0, n=200)
 # --------------------------------------------------------------------------
 # Measured mobility: reading, checking, writing
 # --------------------------------------------------------------------------
+
+#: Frequencies a mobility table may hold, Hz.
+FREQUENCY_RANGE_HZ = (0.0, 1e5)
+#: Plausible magnitudes of a track's point mobility, m/(N s): from a rigid
+#: slab (1e-12) to a rail hanging free (1e-2); a level in dB or a value in
+#: another unit falls outside.
+MAGNITUDE_RANGE = (1e-12, 1e-2)
+#: A fit whose rms level misfit exceeds this is reported as failed, dB.
+MAX_RMS_DB = 6.0
+
 
 def check_mobility(data: pd.DataFrame, min_points: int = 20,
                    min_band_ratio: float = 10.0, source: str = "mobility"
@@ -146,11 +158,13 @@ def check_mobility(data: pd.DataFrame, min_points: int = 20,
         raise ValueError(
             f"{source}: {n} data rows; at least {min_points} are needed to "
             "fit four support parameters")
-    bad = np.flatnonzero(f <= 0)
+    lo, hi = FREQUENCY_RANGE_HZ
+    bad = np.flatnonzero((f <= lo) | (f > hi))
     if bad.size:
         i = int(bad[0])
         raise ValueError(f"{source}: row {i + 1}: frequency_hz = "
-                         f"{float(f[i])!r} Hz must be > 0")
+                         f"{float(f[i])!r} Hz must be > 0 (allowed range "
+                         f"({lo:g}, {hi:g}] Hz)")
     bad = np.flatnonzero(np.diff(f) <= 0)
     if bad.size:
         i = int(bad[0]) + 1
@@ -163,7 +177,24 @@ def check_mobility(data: pd.DataFrame, min_points: int = 20,
     if bad.size:
         i = int(bad[0])
         raise ValueError(f"{source}: row {i + 1}: magnitude_m_per_Ns = "
-                         f"{float(m[i])!r} m/(N s) must be > 0")
+                         f"{float(m[i])!r} m/(N s) must be > 0 (a magnitude "
+                         "in m/(N s), not dB)")
+    lo, hi = MAGNITUDE_RANGE
+    bad = np.flatnonzero((m < lo) | (m > hi))
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(
+            f"{source}: row {i + 1}: magnitude_m_per_Ns = {float(m[i])!r} "
+            f"m/(N s) is outside the plausible range [{lo:g}, {hi:g}] m/(N s) "
+            "of a track mobility (the column is the magnitude in m/(N s), "
+            "not dB or another unit)")
+    p = out["phase_deg"]
+    bad = np.flatnonzero(np.abs(p) > 360.0)
+    if bad.size:
+        i = int(bad[0])
+        raise ValueError(f"{source}: row {i + 1}: phase_deg = "
+                         f"{float(p[i])!r} deg is outside the allowed range "
+                         "[-360, 360] deg (degrees, not radians or dB)")
     ratio = f[-1] / f[0]
     if ratio < min_band_ratio:
         raise ValueError(
@@ -207,12 +238,16 @@ def read_mobility_csv(path, min_points: int = 20,
         If ``path`` does not exist.
     """
     path = Path(path)
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path.name}: not a UTF-8 text file ({exc.reason} "
+                         f"at byte {exc.start})") from None
     comments = [ln.lstrip("#").strip() for ln in text.splitlines()
                 if ln.lstrip().startswith("#")]
     try:
-        raw = pd.read_csv(path, comment="#", dtype=str, skipinitialspace=True,
-                          keep_default_na=False)
+        raw = pd.read_csv(io.StringIO(text), comment="#", dtype=str,
+                          skipinitialspace=True, keep_default_na=False)
     except pd.errors.EmptyDataError:
         raise ValueError(f"{path.name}: no header and no data (expected "
                          f"{','.join(MOBILITY_COLUMNS)})") from None
@@ -303,9 +338,9 @@ def synthetic_measurement(track: Track, freqs_hz, noise_db: float = 0.5,
         Columns :data:`MOBILITY_COLUMNS`; ``attrs["comment"]`` states that
         the data are synthetic and the parameters they come from.
     """
-    for name, v in (("noise_db", noise_db), ("noise_deg", noise_deg)):
-        if not (np.isfinite(v) and v >= 0):
-            raise ValueError(f"{name} = {v!r} must be finite and >= 0")
+    noise_db = checks.number("noise_db", noise_db, 0.0, unit="dB")
+    noise_deg = checks.number("noise_deg", noise_deg, 0.0, unit="deg")
+    seed = checks.seed("seed", seed)
     f = np.asarray(freqs_hz, dtype=float)
     Y = mobility(track, f, position)
     rng = np.random.default_rng(seed)
@@ -523,11 +558,17 @@ def fit_supports(track: Track, measured: pd.DataFrame,
     Paper Sect. 4 and Fig. 3 (the paper's tuning to the measured mobility).
     """
     data = check_mobility(measured)
-    if not (np.isfinite(bounds_factor) and bounds_factor > 1):
-        raise ValueError(f"bounds_factor = {bounds_factor!r} must be > 1")
-    for name, v in (("scale_db", scale_db), ("scale_deg", scale_deg)):
-        if not (np.isfinite(v) and v > 0):
-            raise ValueError(f"{name} = {v!r} must be finite and > 0")
+    checks.instance("track", track, Track)
+    if initial is not None:
+        checks.instance("initial", initial, Track)
+    bounds_factor = checks.number("bounds_factor", bounds_factor, 1.0,
+                                  lo_open=True)
+    scale_db = checks.number("scale_db", scale_db, 0.0, lo_open=True,
+                             unit="dB")
+    scale_deg = checks.number("scale_deg", scale_deg, 0.0, lo_open=True,
+                              unit="deg")
+    reweight = checks.flag("reweight", reweight)
+    max_nfev = checks.whole("max_nfev", max_nfev, 1, 100_000)
     f = data["frequency_hz"].to_numpy()
     level = 20 * np.log10(data["magnitude_m_per_Ns"].to_numpy())
     phase = data["phase_deg"].to_numpy()
@@ -550,6 +591,12 @@ def fit_supports(track: Track, measured: pd.DataFrame,
         rms_deg = float(np.sqrt(np.mean((r[n:] * w_deg) ** 2)))
         if reweight and rnd == 0:
             w_db, w_deg = max(rms_db, 1e-6), max(rms_deg, 1e-6)
+    fits = rms_db <= MAX_RMS_DB
+    message = str(res.message)
+    if not fits:
+        message = (f"rms level misfit {rms_db:.3g} dB exceeds {MAX_RMS_DB:g} "
+                   f"dB: the model does not describe the data (units?); "
+                   f"least squares: {message}")
     J = res.jac
     dof = max(r.size - len(names), 1)
     s2 = float(r @ r) / dof
@@ -567,6 +614,6 @@ def fit_supports(track: Track, measured: pd.DataFrame,
         uncertainties=pd.Series(values.to_numpy() * std_log, index=names),
         correlation=pd.DataFrame(corr, index=names, columns=names),
         rms_db=rms_db, rms_deg=rms_deg, n_points=int(f.size),
-        position=position, success=bool(res.success),
-        message=str(res.message), nfev=int(nfev),
+        position=position, success=bool(res.success) and fits,
+        message=message, nfev=int(nfev),
         at_bounds=tuple(n for n, a in zip(names, res.active_mask) if a != 0))

@@ -155,3 +155,42 @@ def test_fit_refuses_bad_arguments():
         tuning.fit_supports(SILENT_TRACK, measured.to_numpy())
     with pytest.raises(ValueError, match="position"):
         tuning.fit_supports(SILENT_TRACK, measured, position="rail end")
+
+
+def test_mobility_in_the_wrong_unit_is_refused(tmp_path):
+    good = tuning.example_measurement()
+    db = good.assign(magnitude_m_per_Ns=20 * np.log10(
+        good["magnitude_m_per_Ns"] / 1e-9))          # dB re 1 nm/(N s)
+    with pytest.raises(ValueError, match=r"row 1: magnitude_m_per_Ns = .* "
+                                         r"outside the plausible range.*not dB"):
+        tuning.check_mobility(db)
+    with pytest.raises(ValueError, match="not dB"):
+        tuning.fit_supports(SILENT_TRACK, db)
+    huge = good.assign(magnitude_m_per_Ns=1e30)
+    with pytest.raises(ValueError, match="1e\\+30 m/\\(N s\\) is outside"):
+        tuning.check_mobility(huge)
+    with pytest.raises(ValueError, match="radians"):
+        tuning.check_mobility(good.assign(phase_deg=good["phase_deg"] * 100))
+
+
+def test_a_fit_that_misses_the_data_does_not_report_success():
+    good = tuning.example_measurement()
+    # magnitudes 40 dB too high: plausible numbers, but not this track
+    off = good.assign(magnitude_m_per_Ns=good["magnitude_m_per_Ns"] * 100)
+    fit = tuning.fit_supports(SILENT_TRACK, off, reweight=False, max_nfev=20)
+    assert fit.rms_db > tuning.MAX_RMS_DB
+    assert not fit.success and "misfit" in fit.message
+
+
+def test_mobility_csv_bom_and_undecodable_files(tmp_path):
+    good = tuning.example_measurement()
+    plain = tuning.write_mobility_csv(good, tmp_path / "m.csv")
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + plain.read_bytes())
+    pd.testing.assert_frame_equal(tuning.read_mobility_csv(bom),
+                                  tuning.read_mobility_csv(plain),
+                                  check_like=True)
+    bad = tmp_path / "latin1.csv"
+    bad.write_bytes(plain.read_bytes() + "# \xb5\n".encode("latin-1"))
+    with pytest.raises(ValueError, match="latin1.csv: not a UTF-8"):
+        tuning.read_mobility_csv(bad)
