@@ -35,7 +35,7 @@ import numbers
 import numpy as np
 
 __all__ = ["InputTypeError", "number", "whole", "flag", "seed", "choice",
-           "instance", "array", "range_text", "SEED_MAX"]
+           "instance", "array", "range_text", "shown", "SEED_MAX"]
 
 #: Largest seed accepted (numpy's SeedSequence takes any int >= 0; 2^63 - 1
 #: keeps ``seed + i`` a machine integer everywhere).
@@ -68,8 +68,8 @@ def range_text(lo=-math.inf, hi=math.inf, *, lo_open=False, hi_open=False,
     return f"{left}{_fmt(lo)}, {_fmt(hi)}{right}"
 
 
-def _shown(v) -> str:
-    """A number for a message (a huge int shortened, not 400 digits)."""
+def shown(v) -> str:
+    """A value for a message: its repr, a huge int shortened (``~1e400``)."""
     if isinstance(v, int) and abs(v) > 10 ** 15:
         return f"~1e{len(str(abs(v))) - 1}" if v > 0 else \
             f"~-1e{len(str(abs(v))) - 1}"
@@ -149,7 +149,7 @@ def number(name: str, value, lo=-math.inf, hi=math.inf, *, lo_open=False,
         ok = (v > lo if lo_open else v >= lo) and (v < hi if hi_open
                                                    else v <= hi)
     if not ok:
-        raise ValueError(f"{name} = {_shown(v)}{_unit(unit)} is outside the "
+        raise ValueError(f"{name} = {shown(v)}{_unit(unit)} is outside the "
                          f"allowed range {rng()}{_unit(unit)}")
     return v
 
@@ -169,7 +169,7 @@ def whole(name: str, value, lo=-math.inf, hi=math.inf, *, unit: str = ""
                              f"{rng}{_unit(unit)}, got {v!r}")
         v = int(v)
     if not lo <= v <= hi:
-        raise ValueError(f"{name} = {_shown(v)}{_unit(unit)} is outside the "
+        raise ValueError(f"{name} = {shown(v)}{_unit(unit)} is outside the "
                          f"allowed range {rng}{_unit(unit)}")
     return v
 

@@ -45,7 +45,6 @@ import dataclasses
 import functools
 import json
 import math
-import numbers
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping
@@ -53,7 +52,7 @@ from typing import Callable, Mapping
 import numpy as np
 import pandas as pd
 
-from railcorr import params, remedies
+from railcorr import checks, params, remedies
 from railcorr import roughness as rough
 from railcorr import track as trk
 from railcorr.data import quick_mode
@@ -217,10 +216,10 @@ class Settings:
             if msg:
                 out[name] = msg
         for name, options in CHOICES.items():
-            value = getattr(self, name)
-            if value not in options:
-                out[name] = (f"{name} = {value!r} is not one of "
-                             f"{', '.join(options)}")
+            try:
+                checks.choice(name, getattr(self, name), options)
+            except ValueError as exc:
+                out[name] = str(exc)
         if not {"speed_kmh", "speed_spread_kmh"} & set(out):
             c = CONTROLS["speed_kmh"]
             lo = self.speed_kmh - self.speed_spread_kmh
@@ -301,11 +300,13 @@ class Settings:
 def _check_number(value, c: Control) -> str | None:
     """The message for an invalid numeric control value, or None."""
     rng = f"[{_fmt(c.lo)}, {_fmt(c.hi)}] {c.unit}"
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    try:
+        value = float(checks.number(c.label, value))
+    except checks.InputTypeError:
         return f"{c.label} must be a number in {rng}, got {value!r}"
-    value = float(value)
-    if not math.isfinite(value):
-        return f"{c.label} = {value!r} must be a finite number in {rng}"
+    except ValueError:          # NaN, inf, or an int beyond the float range
+        return (f"{c.label} = {checks.shown(value)} must be a finite number "
+                f"in {rng}")
     if c.whole and value != int(value):
         return f"{c.label} = {_fmt(value)} must be a whole number in {rng}"
     if not c.lo <= value <= c.hi:

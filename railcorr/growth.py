@@ -127,9 +127,14 @@ def _check(traffic, n_realisations, n_steps, years):
 def _check_run(track, seed, executor, numerics, contact, wear):
     """The other arguments of :func:`grow` (and of the sweeps)."""
     checks.instance("track", track, Track)
-    if executor is not None and not isinstance(executor, cf.Executor):
-        checks.choice("executor (or a concurrent.futures.Executor)",
-                      executor, ("process", "serial"))
+    if executor is None or isinstance(executor, str):
+        checks.choice("executor (or an object with submit, such as a "
+                      "concurrent.futures.Executor)", executor or "serial",
+                      ("process", "serial"))
+    elif not callable(getattr(executor, "submit", None)):
+        raise checks.InputTypeError(
+            "executor must be 'process', 'serial' or an object with submit "
+            f"(a concurrent.futures.Executor), got {executor!r}")
     checks.instance("numerics", numerics, psg.Numerics)
     checks.instance("contact", contact, Contact)
     checks.instance("wear", wear, Wear)

@@ -357,3 +357,13 @@ def test_time_domain_check_with_progress(page):
     # the figure now shows the check; a change clears it
     page.controls["speed_kmh"].value = 120.0
     assert page.check is None and page.check_table.value == ""
+
+
+def test_errors_never_raise_on_huge_or_numpy_values():
+    import numpy as np
+    errors = dash.Settings(passages_per_year=10 ** 400).errors()
+    assert list(errors) == ["passages_per_year"]
+    assert "~1e400" in errors["passages_per_year"]
+    assert dash.Settings(speed_kmh=np.float32(100.0),
+                         passages_per_year=np.int64(1000)).errors() == {}
+    assert "rail" in dash.Settings(rail=["UIC54"]).errors()
