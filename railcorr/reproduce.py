@@ -14,13 +14,15 @@ reuses every valid cache.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from railcorr import growth, params, passage, paper_targets
+from railcorr import checks, growth, params, passage, paper_targets
 from railcorr import roughness as rough
 from railcorr import track as trk
 
@@ -180,12 +182,43 @@ def step_growth(out: Path, quick: bool, rows: list):
 STEPS = [step_track, step_roughness, step_passage, step_growth]
 
 
+def check_out(out) -> Path:
+    """The output folder, made and proven writable before any work.
+
+    Raises
+    ------
+    ValueError
+        ``out`` is empty (``""`` would write into the current folder), not
+        a path, names a file, or cannot be made or written to; the message
+        names the folder.
+    """
+    if isinstance(out, str) and not out.strip():
+        raise ValueError(f"--out = {out!r} is empty: name an output folder "
+                         "(the current folder is not written into by "
+                         "default)")
+    if not isinstance(out, (str, os.PathLike)):
+        raise checks.InputTypeError(
+            f"--out must be a folder path, got {out!r}")
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"--out = {str(path)!r} is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        raise ValueError(f"--out = {str(path)!r} cannot be written to: "
+                         f"{exc.strerror or exc}") from None
+    return path
+
+
 def reproduce(out: Path, quick: bool) -> pd.DataFrame:
     """Run every step; return the summary table (also written as CSV)."""
+    out = check_out(out)
+    checks.flag("quick", quick)
     import matplotlib
 
     matplotlib.use("Agg")
-    out.mkdir(parents=True, exist_ok=True)
     rows: list = []
     for step in STEPS:
         print(f"-- {step.__doc__.splitlines()[0]}", flush=True)
@@ -203,9 +236,13 @@ def main(argv=None) -> int:
     rp = sub.add_parser("reproduce", help="reproduce the figures and tables")
     rp.add_argument("--quick", action="store_true",
                     help="small cases, same code (the CI mode)")
-    rp.add_argument("--out", default="reproduction", type=Path,
+    rp.add_argument("--out", default="reproduction",
                     help="output folder (default: reproduction/)")
     args = ap.parse_args(argv)
+    try:
+        args.out = check_out(args.out)
+    except ValueError as exc:
+        rp.error(str(exc))              # one line, exit status 2
     summary = reproduce(args.out, args.quick)
     with pd.option_context("display.width", 120):
         print(summary.round(2).to_string(index=False))

@@ -28,3 +28,26 @@ def test_quick_reproduction_writes_every_table_and_figure(tmp_path):
     after = (tmp_path / "cache" / "fig4a_wear_spectra_quick.csv").stat()
     assert after.st_mtime_ns == before.st_mtime_ns
     pd.testing.assert_frame_equal(summary, again)
+
+
+def test_a_bad_out_is_refused_in_one_line_before_any_work(tmp_path, capsys,
+                                                          monkeypatch):
+    import pytest
+
+    ran = []
+    monkeypatch.setattr(reproduce, "STEPS", [lambda *a: ran.append(a)])
+    a_file = tmp_path / "a_file"
+    a_file.write_text("x")
+    for out, why in (("", "is empty"), ("  ", "is empty"),
+                     (str(a_file), "is a file"),
+                     (str(a_file / "sub"), "cannot be written")):
+        with pytest.raises(SystemExit) as info:
+            reproduce.main(["reproduce", "--quick", "--out", out])
+        assert info.value.code == 2
+        err = capsys.readouterr().err
+        assert why in err and "Traceback" not in err
+        assert err.strip().splitlines()[-1].startswith(
+            "python -m railcorr reproduce: error: --out")
+    with pytest.raises(ValueError, match="is empty"):
+        reproduce.reproduce("", quick=True)
+    assert ran == []
