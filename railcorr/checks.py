@@ -77,7 +77,7 @@ def shown(v) -> str:
 
 
 def _unit(unit: str) -> str:
-    return f" {unit}" if unit and unit != "-" else ""
+    return f" {unit}" if unit else ""
 
 
 def _real(name: str, value, rng, unit: str):
@@ -166,7 +166,8 @@ def whole(name: str, value, lo=-math.inf, hi=math.inf, *, unit: str = ""
     if isinstance(v, float):
         if not (math.isfinite(v) and v == int(v)):
             raise ValueError(f"{name} must be a whole number in "
-                             f"{rng}{_unit(unit)}, got {v!r}")
+                             f"{rng}{_unit(unit if unit != '-' else '')}, "
+                             f"got {v!r}")
         v = int(v)
     if not lo <= v <= hi:
         raise ValueError(f"{name} = {shown(v)}{_unit(unit)} is outside the "

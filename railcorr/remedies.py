@@ -47,6 +47,7 @@ from typing import Sequence
 
 import numpy as np
 
+from railcorr import checks
 from railcorr.params import UIC60, WEAR, Rail, Track, Traffic, Wear, kmh
 
 __all__ = ["resilient_pad", "with_spacing", "with_rail", "random_spacing",
@@ -58,9 +59,7 @@ SCATTER_PAPER = 0.035
 
 
 def _check_track(track):
-    if not isinstance(track, Track):
-        raise ValueError("track must be a railcorr.params.Track, got "
-                         f"{type(track).__name__}")
+    checks.instance("track", track, Track)
 
 
 def resilient_pad(track: Track, stiffness: float,
@@ -81,10 +80,8 @@ def resilient_pad(track: Track, stiffness: float,
     railcorr.params.Track
     """
     _check_track(track)
-    if not (isinstance(stiffness, (int, float)) and math.isfinite(stiffness)
-            and stiffness > 0):
-        raise ValueError(f"stiffness = {stiffness!r} N/m is outside the "
-                         "allowed range (0, inf) N/m")
+    stiffness = checks.number("stiffness", stiffness, 0.0, lo_open=True,
+                              unit="N/m")
     k0, c0 = track.pad.stiffness, track.pad.damping
     if damping is None:
         damping = c0 * math.sqrt(stiffness / k0)
@@ -105,9 +102,7 @@ def with_spacing(track: Track, spacing: float) -> Track:
 def with_rail(track: Track, rail: Rail) -> Track:
     """The track with another rail section (e.g. :data:`params.UIC60`)."""
     _check_track(track)
-    if not isinstance(rail, Rail):
-        raise ValueError("rail must be a railcorr.params.Rail, got "
-                         f"{type(rail).__name__}")
+    checks.instance("rail", rail, Rail)
     return dataclasses.replace(track, rail=rail,
                                name=f"{track.name}, rail {rail.name}")
 
@@ -133,9 +128,12 @@ def random_spacing(track: Track, scatter: float = SCATTER_PAPER,
     """
     _check_track(track)
     s = track.sleeper.spacing
-    if not (isinstance(scatter, (int, float)) and 0 <= scatter < 0.5 * s):
-        raise ValueError(f"scatter = {scatter!r} m is outside the allowed "
-                         f"range [0, {0.5 * s:g}) m (half the spacing)")
+    try:
+        scatter = checks.number("scatter", scatter, 0.0, 0.5 * s,
+                                hi_open=True, unit="m")
+    except ValueError as exc:
+        raise type(exc)(f"{exc} (half the spacing)") from None
+    seed = checks.seed("seed", seed)
     if scatter == 0:
         return dataclasses.replace(track, sleeper_spacings=())
     rng = np.random.default_rng(seed)
@@ -188,18 +186,9 @@ def speed_mix(traffic: Traffic, speeds_kmh: Sequence[float],
     -------
     list of railcorr.params.Traffic
     """
-    if not isinstance(traffic, Traffic):
-        raise ValueError("traffic must be a railcorr.params.Traffic, got "
-                         f"{type(traffic).__name__}")
-    v = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
-    if v.ndim != 1 or v.size == 0:
-        raise ValueError("speeds_kmh must be a non-empty list of speeds in "
-                         "km/h")
-    bad = ~np.isfinite(v) | (v <= 0) | (v > 500)
-    if bad.any():
-        raise ValueError(f"speeds_kmh[{int(np.flatnonzero(bad)[0])}] = "
-                         f"{float(v[bad][0])!r} km/h is outside the allowed range "
-                         "(0, 500] km/h")
+    checks.instance("traffic", traffic, Traffic)
+    v = checks.array("speeds_kmh", speeds_kmh, 0.0, 500.0, lo_open=True,
+                     unit="km/h", what="speeds")
     w = np.ones(v.size) if shares is None else np.asarray(shares, float)
     if w.shape != v.shape or not np.isfinite(w).all() or (w < 0).any() \
             or w.sum() <= 0:
@@ -225,9 +214,7 @@ def white_etching_layer(wear: Wear, ratio: float = 2.0,
     mean_window : float, m, optional
         Length of the local mean line (default: ``wear.peak_mean_window``).
     """
-    if not isinstance(wear, Wear):
-        raise ValueError("wear must be a railcorr.params.Wear, got "
-                         f"{type(wear).__name__}")
+    checks.instance("wear", wear, Wear)
     kw = {"peak_resistance_ratio": ratio}
     if mean_window is not None:
         kw["peak_mean_window"] = mean_window
@@ -346,13 +333,12 @@ def variant(remedy: str, magnitude: float, track: Track, traffic: Traffic,
     """
     from railcorr.sweep import Variant
 
-    if remedy not in MAGNITUDES:
-        raise ValueError(f"remedy = {remedy!r} is not one of {REMEDIES}")
+    checks.choice("remedy", remedy, REMEDIES)
     name, unit, (lo, hi, _), _, _ = MAGNITUDES[remedy]
-    m = float(magnitude)
-    if not (np.isfinite(m) and lo <= m <= hi):
-        raise ValueError(f"magnitude = {magnitude!r} {unit} ({name}) is "
-                         f"outside the allowed range [{lo:g}, {hi:g}] {unit}")
+    try:
+        m = float(checks.number("magnitude", magnitude, lo, hi, unit=unit))
+    except ValueError as exc:
+        raise type(exc)(f"{exc} ({name})") from None
     base, tr, wr_ = track, (traffic,), wear
     if remedy == "pads":
         tr_ = resilient_pad(track, m * 1e6)

@@ -738,13 +738,10 @@ def synthesize(spectrum: pd.Series, length_m: float, dx_m: float = 0.5e-3,
     """
     length = _check_positive("length_m", length_m)
     dx = _check_positive("dx_m", dx_m)
-    if isinstance(n_per_band, bool) or int(n_per_band) != n_per_band \
-            or n_per_band < 1:
-        raise ValueError(f"n_per_band must be a whole number >= 1, got "
-                         f"{n_per_band!r}")
-    n_per_band = int(n_per_band)
-    if not math.isfinite(float(x0_m)):
-        raise ValueError(f"x0_m must be finite, got {x0_m!r}")
+    n_per_band = checks.whole("n_per_band", n_per_band, 1, 100_000)
+    x0_m = checks.number("x0_m", x0_m, unit="m")
+    if seed is not None and not isinstance(seed, np.random.SeedSequence):
+        seed = checks.seed("seed", seed)
     table = _check_spectrum(spectrum)
     _check_nyquist(table, dx, "dx_m")
     n = int(round(length / dx))
