@@ -151,7 +151,7 @@ def number(name: str, value, lo=-math.inf, hi=math.inf, *, lo_open=False,
     if not ok:
         raise ValueError(f"{name} = {shown(v)}{_unit(unit)} is outside the "
                          f"allowed range {rng()}{_unit(unit)}")
-    return v
+    return math.inf if huge else v
 
 
 def whole(name: str, value, lo=-math.inf, hi=math.inf, *, unit: str = ""
