@@ -355,8 +355,19 @@ def save_settings(settings: Settings, path) -> Path:
 
 
 def load_settings(path) -> Settings:
-    """Read a settings file (:meth:`Settings.from_json`)."""
-    return Settings.from_json(Path(path).read_text(encoding="utf-8"))
+    """Read a settings file (:meth:`Settings.from_json`).
+
+    Raises
+    ------
+    ValueError
+        Naming the file, when it is not a settings file (not UTF-8, not
+        JSON, an unknown field).
+    """
+    path = Path(path)
+    try:
+        return Settings.from_json(path.read_bytes())
+    except ValueError as exc:
+        raise ValueError(f"{path}: {exc}") from None
 
 
 # --------------------------------------------------------------------------

@@ -367,3 +367,17 @@ def test_errors_never_raise_on_huge_or_numpy_values():
     assert dash.Settings(speed_kmh=np.float32(100.0),
                          passages_per_year=np.int64(1000)).errors() == {}
     assert "rail" in dash.Settings(rail=["UIC54"]).errors()
+
+
+def test_a_bad_settings_file_is_named(tmp_path):
+    bad = tmp_path / "latin1.json"
+    bad.write_bytes('{"rail": "UIC54 \xb5"}'.encode("latin-1"))
+    with pytest.raises(ValueError, match="latin1.json: not a JSON settings"):
+        dash.load_settings(bad)
+    unknown = tmp_path / "unknown.json"
+    unknown.write_text('{"colour": "red"}')
+    with pytest.raises(ValueError, match="unknown.json: unknown setting"):
+        dash.load_settings(unknown)
+    bom = tmp_path / "bom.json"
+    bom.write_bytes(b"\xef\xbb\xbf" + dash.Settings().to_json().encode())
+    assert dash.load_settings(bom) == dash.Settings()
