@@ -16,7 +16,6 @@ import dataclasses
 import math
 
 import numpy as np
-import pandas as pd
 import pytest
 from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
@@ -371,4 +370,3 @@ def test_checks_layer_types_and_messages():
     with pytest.raises(ValueError, match="'threads' is not one of"):
         checks.choice("executor", "threads", ("process", "serial"))
     assert isinstance(checks.InputTypeError("x"), ValueError)
-    assert pd.Series  # noqa: B018 (pandas imported for the strategies)
