@@ -249,9 +249,12 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
         Growth steps over ``years`` (1: the wear of one passage times the
         whole traffic; more: intermediate profiles).
     years : float, year
+        In (0, 100] (:data:`MAX_YEARS`).
+    seed : int
+        Whole number >= 0 (numpy integers too).
     executor : {"process", "serial"} or concurrent.futures.Executor
         Where the realisations run; "process" is a process pool over the
-        machine's cores.
+        machine's cores; any object with ``submit`` is used as it is.
     progress : bool
         Show a progress bar over the realisations.
 

@@ -102,7 +102,9 @@ class Numerics:
     Parameters
     ----------
     dt : float, s
-        Time step (the paper's 0.01 ms).
+        Time step (the paper's 0.01 ms), in (0, 1 ms]; a passage also
+        checks it against the time-step rule at its speed
+        (:func:`max_time_step`: 10 us holds up to 300 km/h).
     evaluated_bays : int
         Bays in the middle of the model over which the wear is evaluated.
     run_in_bays : float
