@@ -25,6 +25,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import lapack
 
+from railcorr import checks
+
 #: Smallest accepted ``|pivot| / (|K_ii| + w |C_ii| + w^2 |M_ii|)`` of the
 #: unpivoted elimination.  The elimination's growth is bounded by about the
 #: inverse of this ratio, so at 1e-8 it can have lost at most ~8 of the 16
@@ -143,24 +145,8 @@ def check_freqs(freqs_hz) -> np.ndarray:
     ValueError
         Naming ``freqs_hz``, the offending value and the allowed range.
     """
-    try:
-        f = np.asarray(freqs_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(
-            "freqs_hz must be an array of frequencies in Hz, allowed range "
-            f"(0, inf) Hz; got {freqs_hz!r}") from None
-    f = np.atleast_1d(f)
-    if f.ndim != 1 or f.size == 0:
-        raise ValueError(
-            "freqs_hz must be a non-empty 1-D array of frequencies in Hz "
-            f"(allowed range (0, inf) Hz); got shape {f.shape}")
-    bad = ~np.isfinite(f) | (f <= 0)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise ValueError(
-            f"freqs_hz[{i}] = {float(f[i])!r} Hz is outside the allowed range "
-            "(0, inf) Hz (frequencies must be finite and positive)")
-    return f
+    return checks.array("freqs_hz", freqs_hz, 0.0, lo_open=True, unit="Hz",
+                        what="frequencies")
 
 
 # --------------------------------------------------------------------------

@@ -82,6 +82,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import elliprd, elliprf
 
+from railcorr import checks
 from railcorr.params import Contact
 
 try:  # the compiled twin of the creep law; without numba it runs as Python
@@ -134,33 +135,18 @@ def _positive(value, name: str, unit: str) -> np.ndarray:
 
 def _radius(value, name: str) -> float:
     """A radius: positive, ``inf`` allowed (flat); returns its curvature."""
-    try:
-        r = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if math.isnan(r) or r <= 0.0:
-        raise ValueError(f"{name} = {value!r} m must be positive "
-                         "(inf for a flat profile)")
+    r = checks.number(f"{name} (inf: a flat profile)", value, 0.0,
+                      lo_open=True, allow_inf=True, unit="m")
     return 0.0 if math.isinf(r) else 1.0 / r
 
 
 def _wheel_radius(value) -> float:
-    try:
-        r = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"wheel_radius must be a number, got {value!r}") from None
-    if not (math.isfinite(r) and r > 0.0):
-        raise ValueError(f"wheel_radius = {value!r} m must be positive and "
-                         "finite")
-    return r
+    return float(checks.number("wheel_radius", value, 0.0, lo_open=True,
+                               unit="m"))
 
 
 def _contact(contact) -> Contact:
-    if not isinstance(contact, Contact):
-        raise ValueError("contact must be a railcorr.params.Contact, got "
-                         f"{type(contact).__name__}")
-    return contact
+    return checks.instance("contact", contact, Contact)
 
 
 def _out(arr: np.ndarray):

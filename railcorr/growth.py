@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from railcorr import checks
 from railcorr import passage as psg
 from railcorr import roughness as rough
 from railcorr import wear as wr
@@ -101,19 +102,43 @@ class GrowthResult:
         return (self.spectra.iloc[:, -1] - self.spectra.iloc[:, 0]) / total
 
 
+#: Longest run :func:`grow` takes, years (the range of the linear model's
+#: ``years`` too, :func:`railcorr.linear.growth_rate`).
+MAX_YEARS = 100.0
+
+
 def _check(traffic, n_realisations, n_steps, years):
     if isinstance(traffic, Traffic):
         traffic = [traffic]
+    if isinstance(traffic, (str, bytes)) or not hasattr(traffic, "__iter__"):
+        raise checks.InputTypeError(
+            "traffic must be a Traffic or a non-empty list of Traffic, got "
+            f"{traffic!r}")
     traffic = list(traffic)
     if not traffic or not all(isinstance(t, Traffic) for t in traffic):
         raise ValueError("traffic must be a Traffic or a non-empty list of "
                          "Traffic")
-    for name, v in (("n_realisations", n_realisations), ("n_steps", n_steps)):
-        if int(v) != v or v < 1:
-            raise ValueError(f"{name} = {v!r} must be a whole number >= 1")
-    if not (np.isfinite(years) and years > 0):
-        raise ValueError(f"years = {years!r} must be > 0")
+    checks.whole("n_realisations", n_realisations, 1, 1000)
+    checks.whole("n_steps", n_steps, 1, 10_000)
+    checks.number("years", years, 0, MAX_YEARS, lo_open=True, unit="years")
     return traffic
+
+
+def _check_run(track, seed, executor, numerics, contact, wear):
+    """The other arguments of :func:`grow` (and of the sweeps)."""
+    checks.instance("track", track, Track)
+    if executor is None or isinstance(executor, str):
+        checks.choice("executor (or an object with submit, such as a "
+                      "concurrent.futures.Executor)", executor or "serial",
+                      ("process", "serial"))
+    elif not callable(getattr(executor, "submit", None)):
+        raise checks.InputTypeError(
+            "executor must be 'process', 'serial' or an object with submit "
+            f"(a concurrent.futures.Executor), got {executor!r}")
+    checks.instance("numerics", numerics, psg.Numerics)
+    checks.instance("contact", contact, Contact)
+    checks.instance("wear", wear, Wear)
+    return checks.seed("seed", seed)
 
 
 def _one_realisation(args):
@@ -224,9 +249,12 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
         Growth steps over ``years`` (1: the wear of one passage times the
         whole traffic; more: intermediate profiles).
     years : float, year
+        In (0, 100] (:data:`MAX_YEARS`).
+    seed : int
+        Whole number >= 0 (numpy integers too).
     executor : {"process", "serial"} or concurrent.futures.Executor
         Where the realisations run; "process" is a process pool over the
-        machine's cores.
+        machine's cores; any object with ``submit`` is used as it is.
     progress : bool
         Show a progress bar over the realisations.
 
@@ -235,7 +263,9 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
     GrowthResult
     """
     traffic = _check(traffic, n_realisations, n_steps, years)
+    seed = _check_run(track, seed, executor, numerics, contact, wear)
     spectrum = rough.initial_spectrum() if initial is None else initial
+    rough._check_spectrum(spectrum, "initial")
     jobs = _jobs(track, traffic, spectrum, n_realisations, n_steps, years,
                  seed, numerics, contact, wear, n_per_band, lambda_min_m,
                  lambda_max_m)
@@ -272,21 +302,30 @@ def run_jobs(jobs, executor="process", progress=True, tracks=(),
             max_workers=min(len(jobs), os.cpu_count() or 1))
     elif executor in (None, "serial"):
         executor = _Serial()
-    try:
-        futures = [executor.submit(_one_realisation, job) for job in jobs]
-        bar = None
-        if progress:
-            from tqdm.auto import tqdm
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
 
-            bar = tqdm(total=len(futures), desc=desc, unit="realisation")
-        for fut in cf.as_completed(futures):
-            fut.result()
-            if bar is not None:
-                bar.update(1)
-        if bar is not None:
-            bar.close()
+        bar = tqdm(total=len(jobs), desc=desc, unit="realisation")
+    try:
+        if isinstance(executor, _Serial):
+            # one job at a time, so that the bar moves as each one ends
+            futures = []
+            for job in jobs:
+                futures.append(executor.submit(_one_realisation, job))
+                futures[-1].result()
+                if bar is not None:
+                    bar.update(1)
+        else:
+            futures = [executor.submit(_one_realisation, job) for job in jobs]
+            for fut in cf.as_completed(futures):
+                fut.result()
+                if bar is not None:
+                    bar.update(1)
         return [f.result() for f in futures]   # in job order
     finally:
+        if bar is not None:
+            bar.close()
         if own is not None:
             own.shutdown()
 
