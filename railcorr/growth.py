@@ -30,10 +30,9 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import dataclasses
-import hashlib
+import inspect
 import json
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -41,6 +40,8 @@ import numpy as np
 import pandas as pd
 
 from railcorr import passage as psg
+from railcorr.cache import (RESULTS_DIR, cached_table, exact_bands,
+                            parameter_hash, plain)
 from railcorr import roughness as rough
 from railcorr import wear as wr
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
@@ -48,9 +49,6 @@ from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
            "cached_table", "cached_grow", "read_cached_grow", "energy_mean",
            "RESULTS_DIR"]
-
-RESULTS_DIR = Path(__file__).resolve().parent.parent / "data" / "results"
-
 
 @dataclass
 class GrowthResult:
@@ -330,97 +328,18 @@ def _result(results, track, traffic, spectrum, n_realisations, n_steps,
 # provenance and cache
 # --------------------------------------------------------------------------
 
-def _plain(obj):
-    if dataclasses.is_dataclass(obj):
-        # a field added after the first caches, at the default that
-        # reproduces the earlier model, leaves the record as it was
-        return {f.name: _plain(getattr(obj, f.name))
-                for f in dataclasses.fields(obj)
-                if not (f.metadata.get("omit_default")
-                        and getattr(obj, f.name) == f.default)}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(o) for o in obj]
-    if isinstance(obj, pd.Series):
-        return {f"{k:.6g}": float(v) for k, v in obj.items()}
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return str(obj)
-    if isinstance(obj, (np.floating, np.integer)):
-        return obj.item()
-    return obj
-
-
 def parameter_record(track, traffic, spectrum, n_realisations, n_steps,
                      years, seed, numerics, contact, wear, n_per_band,
                      lambda_min_m=0.010, lambda_max_m=0.100):
     """All physical and numerical inputs of a growth run, JSON-ready."""
-    return {"bands_m": [float(lambda_min_m), float(lambda_max_m)],"track": _plain(track), "traffic": _plain(list(traffic)),
-            "initial_spectrum_db": _plain(spectrum),
+    return {"bands_m": [float(lambda_min_m), float(lambda_max_m)],
+            "track": plain(track), "traffic": plain(list(traffic)),
+            "initial_spectrum_db": plain(spectrum),
             "n_realisations": int(n_realisations), "n_steps": int(n_steps),
             "years": float(years), "seeds": [int(seed) + i for i in
                                              range(int(n_realisations))],
-            "numerics": _plain(numerics), "contact": _plain(contact),
-            "wear": _plain(wear), "n_per_band": int(n_per_band)}
-
-
-def parameter_hash(record: dict) -> str:
-    """SHA-256 of the canonical JSON of a parameter record."""
-    text = json.dumps(record, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-def _atomic_write(path: Path, text: str):
-    """Write a text file so that it is either whole or absent."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def cached_table(name: str, record: dict, compute, directory=None):
-    """A table computed once per parameter record, cached on disk.
-
-    ``name.csv`` holds the table, ``name.json`` the record, its hash and the
-    railcorr version.  The cache is used when the stored hash equals the
-    record's and the CSV reads back whole (finite numbers, the stored
-    shape); otherwise ``compute()`` runs and both files are rewritten
-    atomically (CSV first, the sidecar last, so an interrupted write leaves
-    no valid-looking cache).
-
-    Returns
-    -------
-    table : pandas.DataFrame
-    meta : dict
-    reused : bool
-    """
-    from railcorr import __version__
-
-    directory = RESULTS_DIR if directory is None else Path(directory)
-    key = parameter_hash(record)
-    csv, side = directory / f"{name}.csv", directory / f"{name}.json"
-    try:
-        meta = json.loads(side.read_text())
-        if meta.get("hash") == key:
-            table = _exact_bands(pd.read_csv(csv, index_col=0))
-            values = table.to_numpy(dtype=float)
-            if (list(table.shape) == meta.get("shape")
-                    and np.isfinite(values).all()):
-                return table, meta, True
-    except (OSError, ValueError, KeyError, TypeError,
-            json.JSONDecodeError, pd.errors.ParserError):
-        pass
-    table = compute()
-    meta = {"name": name, "hash": key, "railcorr_version": __version__,
-            "shape": list(table.shape), "parameters": record}
-    _atomic_write(csv, table.to_csv(float_format="%.12g"))
-    _atomic_write(side, json.dumps(meta, indent=1, sort_keys=True))
-    return table, meta, False
+            "numerics": plain(numerics), "contact": plain(contact),
+            "wear": plain(wear), "n_per_band": int(n_per_band)}
 
 
 def cached_grow(name: str, track: Track, traffic, directory=None,
@@ -441,18 +360,17 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     reused : bool
         True when the cache was valid.
     """
-    traffic = _check(traffic, kwargs.get("n_realisations", 7),
-                     kwargs.get("n_steps", 1), kwargs.get("years", 1.0))
-    numerics = kwargs.get("numerics", psg.Numerics())
+    # the run's inputs as grow() will see them (its own defaults)
+    a = inspect.signature(grow).bind(track, traffic, **kwargs)
+    a.apply_defaults()
+    a = a.arguments
+    traffic = _check(traffic, a["n_realisations"], a["n_steps"], a["years"])
     record = parameter_record(
         track, traffic,
-        kwargs.get("initial") if kwargs.get("initial") is not None
-        else rough.initial_spectrum(),
-        kwargs.get("n_realisations", 7), kwargs.get("n_steps", 1),
-        kwargs.get("years", 1.0), kwargs.get("seed", 0), numerics,
-        kwargs.get("contact", CONTACT), kwargs.get("wear", WEAR),
-        kwargs.get("n_per_band", rough.DEFAULT_N_PER_BAND),
-        kwargs.get("lambda_min_m", 0.010), kwargs.get("lambda_max_m", 0.100))
+        rough.initial_spectrum() if a["initial"] is None else a["initial"],
+        a["n_realisations"], a["n_steps"], a["years"], a["seed"],
+        a["numerics"], a["contact"], a["wear"], a["n_per_band"],
+        a["lambda_min_m"], a["lambda_max_m"])
 
     def compute():
         res = grow(track, traffic, **kwargs)
@@ -472,14 +390,6 @@ def _split(table: pd.DataFrame):
     mean, spread = table.iloc[:, :half].copy(), table.iloc[:, half:].copy()
     mean.columns = spread.columns = pd.Index(range(half), name="step")
     return mean, spread
-
-
-def _exact_bands(table: pd.DataFrame) -> pd.DataFrame:
-    """Put a wavelength index read from a file back on exact band centres."""
-    if table.index.name == "wavelength_m":
-        table.index = pd.Index([rough.band_centre(w) for w in table.index],
-                               name="wavelength_m")
-    return table
 
 
 def read_cached_grow(name: str, directory=None):
@@ -502,5 +412,5 @@ def read_cached_grow(name: str, directory=None):
         return None
     if list(table.shape) != meta.get("shape"):
         return None
-    mean, spread = _split(_exact_bands(table))
+    mean, spread = _split(exact_bands(table))
     return mean, spread, meta

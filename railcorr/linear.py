@@ -1885,7 +1885,7 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
     predictions on the same profiles: the frozen positions (the default
     model) and the harmonic balance with ``harmonics`` sidebands.  With a
     ``name`` the time-domain part is cached under ``data/results/`` by
-    :func:`railcorr.growth.cached_table` (parameters and hash in the JSON
+    :func:`railcorr.cache.cached_table` (parameters and hash in the JSON
     sidecar); the linear part is always recomputed.
 
     Parameters
@@ -1914,7 +1914,7 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
         ``near_peak`` (the band's transfer within 10 dB of the case's
         largest).
     """
-    from railcorr import growth as gr
+    from railcorr import cache
 
     cases = [(str(label), ws, float(v)) for label, ws, v in cases]
     seeds = [int(s) for s in seeds]
@@ -1933,21 +1933,23 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
     if name is None:
         table = run()
     else:
-        record = {"track": gr._plain(track), "cases": [
-            {"label": lab, "wheelset": gr._plain(ws), "speed_kmh": v}
+        record = {"track": cache.plain(track), "cases": [
+            {"label": lab, "wheelset": cache.plain(ws), "speed_kmh": v}
             for lab, ws, v in cases], "seeds": seeds,
             "level_offset_db": float(level_offset_db),
-            "numerics": gr._plain(numerics), "contact": gr._plain(contact),
-            "wear": gr._plain(wear), "n_per_band": rough.DEFAULT_N_PER_BAND}
+            "numerics": cache.plain(numerics),
+            "contact": cache.plain(contact), "wear": cache.plain(wear),
+            "n_per_band": rough.DEFAULT_N_PER_BAND}
         if not compute:
             def refuse():
                 raise LookupError(name)
             try:
-                table, _, _ = gr.cached_table(name, record, refuse, directory)
+                table, _, _ = cache.cached_table(name, record, refuse,
+                                                 directory)
             except LookupError:
                 return None
         else:
-            table, _, _ = gr.cached_table(name, record, run, directory)
+            table, _, _ = cache.cached_table(name, record, run, directory)
     x0, x1 = psg.evaluation_window(track, numerics)
     x = x0 + numerics.wear_dx * np.arange(
         int(round((x1 - x0) / numerics.wear_dx)))

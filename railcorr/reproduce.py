@@ -4,7 +4,7 @@ Computes the figures and tables of the notebooks at full fidelity (or in
 quick mode), writes PNG figures and CSV tables to ``DIR`` (default
 ``reproduction/``), and prints every reproduced quantity next to the
 paper's value.  Expensive results (wear spectra after one passage, growth
-over a year) go through :func:`railcorr.growth.cached_table`: full runs
+over a year) go through :func:`railcorr.cache.cached_table`: full runs
 regenerate the committed caches under ``data/results/``; quick runs cache
 under ``DIR/cache``.  Each step writes its files atomically as soon as it
 is done, so an interrupted run loses nothing already written, and a rerun
@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from railcorr import growth, params, passage, paper_targets
+from railcorr import cache, growth, params, passage, paper_targets
 from railcorr import roughness as rough
 from railcorr import track as trk
 
@@ -35,7 +35,7 @@ def _save(fig, path: Path):
 
 
 def _csv(table: pd.DataFrame, path: Path):
-    growth._atomic_write(path, table.to_csv(float_format="%.6g"))
+    cache.atomic_write(path, table.to_csv(float_format="%.6g"))
 
 
 def _settings(quick: bool):
@@ -55,7 +55,7 @@ def step_track(out: Path, quick: bool, rows: list):
 
     plt.close(fig)
     if not quick:
-        ptrack.save_readme_figure(Path(growth.RESULTS_DIR).parent / "figures"
+        ptrack.save_readme_figure(Path(cache.RESULTS_DIR).parent / "figures"
                                   / "readme_mobility.png")
     s = res.as_series()
     t = paper_targets()["value"]
@@ -89,9 +89,9 @@ def _wear_spectra(quick: bool, out: Path):
              ("freight 80", params.LOCO1700_FREIGHT, 80.0),
              ("freight 130", params.LOCO1700_FREIGHT, 130.0)]
     num = passage.Numerics(evaluated_bays=st["bays"])
-    record = {"cases": [(c[0], growth._plain(c[1]), c[2]) for c in cases],
-              "track": growth._plain(params.SILENT_TRACK),
-              "numerics": growth._plain(num), "seeds": list(range(st["n_real"]))}
+    record = {"cases": [(c[0], cache.plain(c[1]), c[2]) for c in cases],
+              "track": cache.plain(params.SILENT_TRACK),
+              "numerics": cache.plain(num), "seeds": list(range(st["n_real"]))}
 
     def compute():
         from tqdm.auto import tqdm
@@ -114,7 +114,7 @@ def _wear_spectra(quick: bool, out: Path):
 
     name = "fig4a_wear_spectra" + ("_quick" if quick else "")
     directory = (out / "cache") if quick else None
-    return growth.cached_table(name, record, compute, directory)[0]
+    return cache.cached_table(name, record, compute, directory)[0]
 
 
 def step_passage(out: Path, quick: bool, rows: list):

@@ -24,6 +24,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
+from railcorr import cache
 from railcorr import growth as gr
 from railcorr import passage as psg
 from railcorr import roughness as rough
@@ -194,7 +195,7 @@ def cached_run(name: str, variants: Sequence[Variant], directory=None,
     every variant's parameters, their hash and the railcorr version; it is
     used only when the hash matches and the CSV reads back whole, otherwise
     the sweep runs and both files are rewritten atomically
-    (:func:`railcorr.growth.cached_table`).
+    (:func:`railcorr.cache.cached_table`).
 
     Returns
     -------
@@ -216,8 +217,8 @@ def cached_run(name: str, variants: Sequence[Variant], directory=None,
                                            len(t) // len(variants)))
         return out
 
-    table, meta, reused = gr.cached_table(name, _record(variants, o),
-                                          compute, directory)
+    table, meta, reused = cache.cached_table(name, _record(variants, o),
+                                             compute, directory)
     return _expand(table, meta["parameters"]["variants"]), meta, reused
 
 
@@ -250,7 +251,7 @@ def read_cached(name: str, directory=None) -> pd.DataFrame | None:
     import json
     from pathlib import Path
 
-    directory = gr.RESULTS_DIR if directory is None else Path(directory)
+    directory = cache.RESULTS_DIR if directory is None else Path(directory)
     try:
         meta = json.loads((directory / f"{name}.json").read_text())
         table = pd.read_csv(directory / f"{name}.csv", index_col=0)

@@ -257,13 +257,13 @@ def test_committed_full_fidelity_sweeps_match_the_current_catalogue():
     (else its full mode would recompute and its checked tables be stale)."""
     import json
 
-    from railcorr import growth as gr
+    from railcorr import cache
 
     cat = remedies.catalogue(BASE, params.PASSENGER_TRAFFIC)
     opts = sweep._options(None, 7, 1, 1.0, 0, passage.Numerics(evaluated_bays=20),
                           params.CONTACT, rough.DEFAULT_N_PER_BAND, 0.010, 0.100)
     for name, variants in cat.items():
-        meta = json.loads((gr.RESULTS_DIR / f"05_{name}.json").read_text())
-        assert meta["hash"] == gr.parameter_hash(sweep._record(variants, opts)), name
+        meta = json.loads((cache.RESULTS_DIR / f"05_{name}.json").read_text())
+        assert meta["hash"] == cache.parameter_hash(sweep._record(variants, opts)), name
         table = sweep.read_cached(f"05_{name}")
         assert sweep.variants_of(table) == [v.label for v in variants]
