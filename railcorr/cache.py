@@ -1,22 +1,41 @@
-"""Provenance and on-disk caches of expensive results.
+"""Provenance and on-disk caches of expensive results, that prove their
+contents.
 
 A cached result is a pair of files: ``name.csv``, the table, and
-``name.json``, its sidecar, holding the parameter record that produced the
-table (every physical and numerical input, JSON-ready), the record's
-SHA-256 (:func:`parameter_hash`) and the railcorr version.  A cache is used
-only when the hash of the requested parameters equals the stored one and
-the CSV reads back whole; otherwise it is recomputed and both files are
-rewritten atomically (:func:`atomic_write`).
+``name.json``, its sidecar.  The sidecar holds the parameter record that
+produced the table (every physical and numerical input, JSON-ready), the
+record's SHA-256 (:func:`parameter_hash`), the railcorr version, and what
+the CSV must be: the SHA-256 of its bytes, its shape, index and columns.
+
+* A cache is used only when the hash of the requested parameters equals
+  the stored one and the CSV is exactly the one the sidecar describes
+  (:func:`cached_table`); otherwise it is recomputed.  An edited value,
+  truncated digits, swapped rows, reordered columns, an edited record or
+  a CSV of another run are never reused.
+* Where a cache is only read (:func:`read_table`, and through it
+  :func:`railcorr.growth.read_cached_grow`,
+  :func:`railcorr.sweep.read_cached`, :func:`railcorr.linear.read_comparison`)
+  a pair that does not prove its contents is refused with a
+  :class:`CacheError` naming the file and the mismatch.
+* A pair is written so that a crash at any point leaves no pair that
+  validates and should not (:func:`write_pair`): the old sidecar is
+  removed first, the CSV written atomically, the sidecar last.
+* Every file railcorr writes goes through :func:`atomic_output` /
+  :func:`atomic_write`: whole or absent.
+* ``python -m railcorr verify`` checks every pair under
+  :data:`RESULTS_DIR` (:func:`verify`).
 
 :func:`railcorr.growth.cached_grow`, :func:`railcorr.sweep.cached_run`,
-:func:`railcorr.linear.compare_time_domain` and
-:mod:`railcorr.reproduce` all go through :func:`cached_table`.
+:func:`railcorr.linear.compare_time_domain` and :mod:`railcorr.reproduce`
+all go through :func:`cached_table`.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
+import io
 import json
 import os
 import tempfile
@@ -27,8 +46,10 @@ import pandas as pd
 
 from railcorr import roughness as rough
 
-__all__ = ["RESULTS_DIR", "plain", "parameter_hash", "atomic_write",
-           "cached_table", "exact_bands"]
+__all__ = ["RESULTS_DIR", "plain", "parameter_hash", "atomic_output",
+           "atomic_write",
+           "CacheError", "read_table", "write_pair", "cached_table",
+           "verify", "exact_bands", "sha256", "sidecar"]
 
 RESULTS_DIR = Path(__file__).resolve().parent.parent / "data" / "results"
 
@@ -66,20 +87,55 @@ def parameter_hash(record: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def atomic_write(path: Path, text: str):
-    """Write a text file so that it is either whole or absent."""
+@contextlib.contextmanager
+def atomic_output(path):
+    """A temporary path that replaces ``path`` when the block succeeds.
+
+    For writers that want a file name (``fig.savefig(tmp)``): the
+    temporary file sits in the same folder, keeps ``path``'s suffix (so a
+    writer can infer the format from it) and is moved into place with
+    :func:`os.replace` -- a reader sees the old file or the whole new one,
+    never half a file; on an error the temporary file is removed and
+    ``path`` is left as it was.
+
+    Examples
+    --------
+    >>> with atomic_output("fig.png") as tmp:        # doctest: +SKIP
+    ...     fig.savefig(tmp)
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
+                               suffix=f".tmp{path.suffix}")
+    os.close(fd)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
+        yield Path(tmp)
+        os.chmod(tmp, _new_file_mode())        # mkstemp makes it 0600
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def atomic_write(path, data: str | bytes) -> Path:
+    """Write a file so that it is either whole or absent.
+
+    ``str`` is written as UTF-8, ``bytes`` as they are (through
+    :func:`atomic_output`); returns the path.
+    """
+    path = Path(path)
+    raw = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    with atomic_output(path) as tmp:
+        tmp.write_bytes(raw)
+    return path
+
+
+def _new_file_mode() -> int:
+    """Permissions ``open()`` would give a new file (0666 less the umask)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
 
 
 def exact_bands(table: pd.DataFrame) -> pd.DataFrame:
@@ -90,15 +146,150 @@ def exact_bands(table: pd.DataFrame) -> pd.DataFrame:
     return table
 
 
+class CacheError(ValueError):
+    """A cache pair that does not prove its contents (the message names
+    the file and what does not match)."""
+
+
+def _paths(name: str, directory) -> tuple[Path, Path]:
+    directory = RESULTS_DIR if directory is None else Path(directory)
+    return directory / f"{name}.csv", directory / f"{name}.json"
+
+
+def _layout(table: pd.DataFrame) -> dict:
+    """Shape, index and columns of a table as read back from its CSV."""
+    return {"shape": list(table.shape),
+            "index": {"name": table.index.name,
+                      "values": [plain(v) for v in table.index]},
+            "columns": [str(c) for c in table.columns]}
+
+
+def _parse(raw: bytes) -> pd.DataFrame:
+    return pd.read_csv(io.BytesIO(raw), index_col=0)
+
+
+def sha256(raw: bytes) -> str:
+    """Hex SHA-256 of bytes (the digest a sidecar stores of its CSV)."""
+    return hashlib.sha256(raw).hexdigest()
+
+
+def _load(csv: Path, side: Path):
+    """Read and validate a pair; ``(table, meta)`` or :class:`CacheError`.
+
+    The sidecar must hold a record whose hash it states, the SHA-256 of
+    the CSV's bytes, and the CSV's shape, index and columns; the CSV must
+    parse to exactly those, with finite numbers.
+    """
+    def bad(what):
+        return CacheError(f"cache {csv} is not valid: {what}")
+
+    if not side.exists():
+        raise bad(f"its sidecar {side.name} is missing")
+    if not csv.exists():
+        raise bad(f"the CSV is missing (sidecar {side.name} present)")
+    try:
+        meta = json.loads(side.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise bad(f"sidecar {side.name} is not JSON ({exc})") from None
+    if not isinstance(meta, dict):
+        raise bad(f"sidecar {side.name} is not a JSON object")
+    missing = [k for k in ("hash", "parameters", "csv_sha256", "shape",
+                           "index", "columns") if k not in meta]
+    if missing:
+        raise bad(f"sidecar {side.name} lacks {', '.join(missing)} (written "
+                  "by an older railcorr, before caches proved their "
+                  "contents)")
+    if parameter_hash(meta["parameters"]) != meta["hash"]:
+        raise bad(f"the parameter record in {side.name} does not hash to "
+                  "its stated hash (the record was edited)")
+    raw = csv.read_bytes()
+    try:
+        table = _parse(raw)
+        values = table.to_numpy(dtype=float)
+    except (ValueError, UnicodeDecodeError, pd.errors.ParserError,
+            pd.errors.EmptyDataError) as exc:
+        raise bad(f"it does not read as a table of numbers ({exc})") from None
+    got = _layout(table)
+    if got["shape"] != meta["shape"]:
+        raise bad(f"shape {got['shape']}, sidecar {side.name} says "
+                  f"{meta['shape']} (rows added or lost)")
+    if got["columns"] != meta["columns"]:
+        raise bad(f"columns {got['columns']}, sidecar {side.name} says "
+                  f"{meta['columns']} (columns renamed or reordered)")
+    if got["index"] != meta["index"]:
+        raise bad(f"its index differs from that in sidecar {side.name} "
+                  "(rows swapped, reordered or relabelled)")
+    if not np.isfinite(values).all():
+        raise bad("it holds non-finite values")
+    digest = sha256(raw)
+    if digest != meta["csv_sha256"]:
+        raise bad(f"SHA-256 of its bytes {digest[:12]}..., sidecar "
+                  f"{side.name} says {str(meta['csv_sha256'])[:12]}... "
+                  "(values edited or truncated, or the CSV belongs to "
+                  "another run)")
+    return exact_bands(table), meta
+
+
+def read_table(name: str, directory=None):
+    """A cached table and its sidecar, validated, without recomputing.
+
+    Returns
+    -------
+    (pandas.DataFrame, dict) or None
+        ``None`` when neither file of the pair exists.
+
+    Raises
+    ------
+    CacheError
+        When the pair exists but does not prove its contents: a file of
+        the pair missing, a record that does not hash to its stated hash,
+        or a CSV whose bytes, shape, index or columns differ from those its
+        sidecar states.  The message names the file and the mismatch.
+    """
+    csv, side = _paths(name, directory)
+    if not csv.exists() and not side.exists():
+        return None
+    return _load(csv, side)
+
+
+def sidecar(name: str, record: dict, table: pd.DataFrame, raw: bytes
+            ) -> dict:
+    """The sidecar of a table written as the CSV bytes ``raw``."""
+    from railcorr import __version__
+
+    return {"name": name, "hash": parameter_hash(record),
+            "railcorr_version": __version__, "parameters": record,
+            "csv_sha256": sha256(raw), **_layout(_parse(raw))}
+
+
+def write_pair(name: str, record: dict, table: pd.DataFrame,
+               directory=None) -> dict:
+    """Write a table and its sidecar so that no crash leaves a valid pair
+    that it should not.
+
+    The old sidecar is removed first, the CSV written atomically, the
+    sidecar (with the CSV's digest) atomically last: after a crash at any
+    point there is either the old pair, no sidecar, or the whole new pair.
+    Returns the sidecar.
+    """
+    csv, side = _paths(name, directory)
+    raw = table.to_csv(float_format="%.12g").encode("utf-8")
+    meta = sidecar(name, record, table, raw)
+    side.unlink(missing_ok=True)
+    atomic_write(csv, raw)
+    atomic_write(side, json.dumps(meta, indent=1, sort_keys=True))
+    return meta
+
+
 def cached_table(name: str, record: dict, compute, directory=None):
     """A table computed once per parameter record, cached on disk.
 
-    ``name.csv`` holds the table, ``name.json`` the record, its hash and the
-    railcorr version.  The cache is used when the stored hash equals the
-    record's and the CSV reads back whole (finite numbers, the stored
-    shape); otherwise ``compute()`` runs and both files are rewritten
-    atomically (CSV first, the sidecar last, so an interrupted write leaves
-    no valid-looking cache).
+    ``name.csv`` holds the table; its sidecar ``name.json`` the record, its
+    hash, the railcorr version, the SHA-256 of the CSV's bytes and the
+    CSV's shape, index and columns.  The cache is used only when the
+    stored hash equals the record's and the pair proves its contents
+    (:func:`read_table`); otherwise ``compute()`` runs and the pair is
+    rewritten (:func:`write_pair`).
 
     Returns
     -------
@@ -106,25 +297,35 @@ def cached_table(name: str, record: dict, compute, directory=None):
     meta : dict
     reused : bool
     """
-    from railcorr import __version__
-
-    directory = RESULTS_DIR if directory is None else Path(directory)
-    key = parameter_hash(record)
-    csv, side = directory / f"{name}.csv", directory / f"{name}.json"
+    csv, side = _paths(name, directory)
     try:
-        meta = json.loads(side.read_text())
-        if meta.get("hash") == key:
-            table = exact_bands(pd.read_csv(csv, index_col=0))
-            values = table.to_numpy(dtype=float)
-            if (list(table.shape) == meta.get("shape")
-                    and np.isfinite(values).all()):
-                return table, meta, True
-    except (OSError, ValueError, KeyError, TypeError,
-            json.JSONDecodeError, pd.errors.ParserError):
+        table, meta = _load(csv, side)
+        if meta["hash"] == parameter_hash(record):
+            return table, meta, True
+    except (CacheError, OSError):
         pass
     table = compute()
-    meta = {"name": name, "hash": key, "railcorr_version": __version__,
-            "shape": list(table.shape), "parameters": record}
-    atomic_write(csv, table.to_csv(float_format="%.12g"))
-    atomic_write(side, json.dumps(meta, indent=1, sort_keys=True))
-    return table, meta, False
+    return table, write_pair(name, record, table, directory), False
+
+
+def verify(directory=None) -> list[tuple[Path, str]]:
+    """Check every cache pair in a folder (default the committed caches).
+
+    Returns
+    -------
+    list of (pathlib.Path, str)
+        The file and what is wrong with it; empty when every pair proves
+        its contents (digest, shape, index, columns, and the hash of its
+        own record).
+    """
+    directory = RESULTS_DIR if directory is None else Path(directory)
+    names = sorted({p.stem for p in directory.glob("*.json")}
+                   | {p.stem for p in directory.glob("*.csv")})
+    problems = []
+    for name in names:
+        csv, side = _paths(name, directory)
+        try:
+            _load(csv, side)
+        except (CacheError, OSError) as exc:
+            problems.append((csv if csv.exists() else side, str(exc)))
+    return problems

@@ -31,17 +31,15 @@ from __future__ import annotations
 import concurrent.futures as cf
 import dataclasses
 import inspect
-import json
 import os
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from railcorr import passage as psg
-from railcorr.cache import (RESULTS_DIR, cached_table, exact_bands,
-                            parameter_hash, plain)
+from railcorr.cache import (RESULTS_DIR, cached_table, parameter_hash,
+                            plain, read_table)
 from railcorr import roughness as rough
 from railcorr import wear as wr
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
@@ -347,10 +345,11 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     """:func:`grow`, its spectra cached under ``data/results/``.
 
     The cache is ``name.csv`` (bands x steps, mean and spread) with a JSON
-    sidecar ``name.json`` holding every parameter, its hash and the
-    railcorr version.  A cache is used only when the hash of the requested
-    parameters equals the stored one and the CSV reads back whole;
-    otherwise the run is recomputed and both files rewritten atomically.
+    sidecar ``name.json`` holding every parameter, its hash, the railcorr
+    version and the CSV's digest, shape, index and columns.  A cache is
+    used only when the hash of the requested parameters equals the stored
+    one and the CSV is the one the sidecar describes; otherwise the run is
+    recomputed and the pair rewritten (:func:`railcorr.cache.cached_table`).
 
     Returns
     -------
@@ -402,15 +401,17 @@ def read_cached_grow(name: str, directory=None):
     -------
     (pandas.DataFrame, pandas.DataFrame, dict) or None
         Mean and spread (bands x steps) and the sidecar; ``None`` when the
-        cache is absent or unreadable.
+        cache is absent.
+
+    Raises
+    ------
+    railcorr.cache.CacheError
+        When the cache does not prove its contents (an edited, reordered
+        or truncated CSV, a half-written pair): never a wrong number.
     """
-    directory = RESULTS_DIR if directory is None else Path(directory)
-    try:
-        meta = json.loads((directory / f"{name}.json").read_text())
-        table = pd.read_csv(directory / f"{name}.csv", index_col=0)
-    except (OSError, ValueError, json.JSONDecodeError, pd.errors.ParserError):
+    got = read_table(name, directory)
+    if got is None:
         return None
-    if list(table.shape) != meta.get("shape"):
-        return None
-    mean, spread = _split(exact_bands(table))
+    table, meta = got
+    mean, spread = _split(table)
     return mean, spread, meta

@@ -1901,7 +1901,9 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
         Cache name.
     compute : bool
         With a name: ``False`` returns ``None`` instead of computing when
-        no valid cache exists.
+        no cache of these parameters exists, and raises
+        :class:`railcorr.cache.CacheError` when the cache does not prove
+        its contents.
 
     Returns
     -------
@@ -1941,13 +1943,12 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
             "contact": cache.plain(contact), "wear": cache.plain(wear),
             "n_per_band": rough.DEFAULT_N_PER_BAND}
         if not compute:
-            def refuse():
-                raise LookupError(name)
-            try:
-                table, _, _ = cache.cached_table(name, record, refuse,
-                                                 directory)
-            except LookupError:
+            # read only: absent or of other parameters -> None; a pair
+            # that does not prove its contents -> CacheError
+            got = cache.read_table(name, directory)
+            if got is None or got[1]["hash"] != cache.parameter_hash(record):
                 return None
+            table = got[0]
         else:
             table, _, _ = cache.cached_table(name, record, run, directory)
     x0, x1 = psg.evaluation_window(track, numerics)
@@ -1983,7 +1984,8 @@ def read_comparison(directory=None) -> pd.DataFrame | None:
 
     :func:`compare_time_domain` on :data:`railcorr.params.SILENT_TRACK`
     with :data:`FULL_COMPARISON`, reading the cache only (``None`` when it
-    is absent or its parameters differ).
+    is absent or its parameters differ; :class:`railcorr.cache.CacheError`
+    when it does not prove its contents).
     """
     return compare_time_domain(params.SILENT_TRACK, PAPER_CASES,
                                name=COMPARISON_NAME, compute=False,

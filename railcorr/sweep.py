@@ -193,8 +193,8 @@ def cached_run(name: str, variants: Sequence[Variant], directory=None,
 
     The cache is ``name.csv`` (the numeric columns) with a JSON sidecar of
     every variant's parameters, their hash and the railcorr version; it is
-    used only when the hash matches and the CSV reads back whole, otherwise
-    the sweep runs and both files are rewritten atomically
+    used only when the hash matches and the CSV is the one the sidecar
+    describes, otherwise the sweep runs and the pair is rewritten
     (:func:`railcorr.cache.cached_table`).
 
     Returns
@@ -241,26 +241,19 @@ def variants_of(table: pd.DataFrame) -> list:
     return list(dict.fromkeys(table["label"]))
 
 
-
 def read_cached(name: str, directory=None) -> pd.DataFrame | None:
     """A committed sweep table, without recomputing (``None`` if absent).
 
     For a notebook in quick mode to show the full-fidelity result beside
-    its small live case; the text columns come from the sidecar.
+    its small live case; the text columns come from the sidecar.  A cache
+    that does not prove its contents raises
+    :class:`railcorr.cache.CacheError` (:func:`railcorr.cache.read_table`).
     """
-    import json
-    from pathlib import Path
-
-    directory = cache.RESULTS_DIR if directory is None else Path(directory)
-    try:
-        meta = json.loads((directory / f"{name}.json").read_text())
-        table = pd.read_csv(directory / f"{name}.csv", index_col=0)
-        if list(table.shape) != meta.get("shape"):
-            return None
-        return _expand(table, meta["parameters"]["variants"])
-    except (OSError, ValueError, KeyError, TypeError, IndexError,
-            json.JSONDecodeError, pd.errors.ParserError):
+    got = cache.read_table(name, directory)
+    if got is None:
         return None
+    table, meta = got
+    return _expand(table, meta["parameters"]["variants"])
 
 
 def band_group(table: pd.DataFrame, bands_mm=(25.0, 31.5, 40.0)

@@ -2,6 +2,7 @@
 their contents (tampered, reordered, truncated or half-written pairs are
 recomputed or refused, never reused)."""
 
+import io
 import json
 
 import numpy as np
@@ -9,6 +10,7 @@ import pandas as pd
 import pytest
 
 from railcorr import cache, growth, params, passage, reproduce
+from railcorr import roughness as rough
 
 COMMITTED = sorted(cache.RESULTS_DIR.glob("*.json"))
 
@@ -46,3 +48,204 @@ def test_committed_wear_spectra_are_todays_record(monkeypatch, tmp_path):
     table = reproduce._wear_spectra(False, tmp_path)
     assert list(table.columns) == ["passenger 130", "passenger 80",
                                    "freight 80", "freight 130"]
+
+
+# --------------------------------------------------------------------------
+# caches that prove their contents
+# --------------------------------------------------------------------------
+
+def _table(seed):
+    """A small stand-in for an expensive result, on band centres."""
+    idx = pd.Index([0.1, 0.0794328234724, 0.063095734448, 0.0501187233627],
+                   name="wavelength_m")
+    rng = np.random.default_rng(seed)
+    return pd.DataFrame(rng.normal(size=(4, 3)) * 10, index=idx,
+                        columns=["a", "b", "c"])
+
+
+class _Compute:
+    """compute() for cached_table that counts its calls."""
+
+    def __init__(self, seed):
+        self.seed, self.calls = seed, 0
+
+    def __call__(self):
+        self.calls += 1
+        return _table(self.seed)
+
+
+def _edit_value(text):
+    lines = text.splitlines(keepends=True)
+    head, rest = lines[1].split(",", 1)
+    num, tail = rest.split(",", 1)
+    lines[1] = f"{head},{float(num) + 10:.12g},{tail}"
+    return "".join(lines)
+
+
+def _swap_rows(text):
+    lines = text.splitlines(keepends=True)
+    lines[1], lines[2] = lines[2], lines[1]
+    return "".join(lines)
+
+
+def _reorder_columns(text):
+    df = pd.read_csv(io.StringIO(text), index_col=0)
+    return df[["b", "a", "c"]].to_csv(float_format="%.12g")
+
+
+def _truncate_digits(text):
+    """Values (not the index) cut to 4 significant digits."""
+    lines = text.splitlines()
+    for i in range(1, len(lines)):
+        first, *rest = lines[i].split(",")
+        lines[i] = ",".join([first] + [f"{float(x):.4g}" for x in rest])
+    return "\n".join(lines) + "\n"
+
+
+TAMPER = {"edit a value": _edit_value, "swap rows": _swap_rows,
+          "reorder columns": _reorder_columns,
+          "truncate digits": _truncate_digits}
+
+
+def test_a_valid_pair_is_reused_and_reads_back(tmp_path):
+    rec = {"seed": 0}
+    first = cache.cached_table("t", rec, _Compute(0), tmp_path)
+    assert first[2] is False
+    comp = _Compute(0)
+    table, meta, reused = cache.cached_table("t", rec, comp, tmp_path)
+    assert reused and comp.calls == 0
+    pd.testing.assert_frame_equal(table, _table(0), rtol=1e-11)
+    assert meta["csv_sha256"] == cache.sha256(
+        (tmp_path / "t.csv").read_bytes())
+    assert meta["columns"] == ["a", "b", "c"] and meta["shape"] == [4, 3]
+    got, _ = cache.read_table("t", tmp_path)
+    pd.testing.assert_frame_equal(got, table)
+    assert got.index[1] == rough.band_centre(0.0794)     # exact centre
+    assert cache.read_table("absent", tmp_path) is None
+    assert cache.verify(tmp_path) == []
+
+
+@pytest.mark.parametrize("how", TAMPER)
+def test_a_tampered_cache_is_recomputed_never_reused(tmp_path, how):
+    rec = {"seed": 0}
+    cache.cached_table("t", rec, _Compute(0), tmp_path)
+    csv = tmp_path / "t.csv"
+    tampered = TAMPER[how](csv.read_text())
+    assert tampered != csv.read_text()
+    csv.write_text(tampered)
+    comp = _Compute(0)
+    table, _, reused = cache.cached_table("t", rec, comp, tmp_path)
+    assert not reused and comp.calls == 1
+    pd.testing.assert_frame_equal(table, _table(0))
+    # and the rewritten pair is whole again
+    assert cache.cached_table("t", rec, _Compute(0), tmp_path)[2]
+
+
+@pytest.mark.parametrize("how", TAMPER)
+def test_a_tampered_cache_is_refused_where_only_read(tmp_path, how):
+    cache.cached_table("t", {"seed": 0}, _Compute(0), tmp_path)
+    csv = tmp_path / "t.csv"
+    csv.write_text(TAMPER[how](csv.read_text()))
+    with pytest.raises(cache.CacheError, match=r"t\.csv is not valid"):
+        cache.read_table("t", tmp_path)
+    (bad, why), = cache.verify(tmp_path)
+    assert bad == csv and "t.json" in why
+
+
+def test_an_edited_record_is_refused(tmp_path):
+    cache.cached_table("t", {"seed": 0}, _Compute(0), tmp_path)
+    side = tmp_path / "t.json"
+    meta = json.loads(side.read_text())
+    meta["parameters"]["seed"] = 5                # hash left as it was
+    side.write_text(json.dumps(meta))
+    with pytest.raises(cache.CacheError, match="record"):
+        cache.read_table("t", tmp_path)
+
+
+def test_a_sidecar_without_digest_is_not_proof(tmp_path):
+    cache.cached_table("t", {"seed": 0}, _Compute(0), tmp_path)
+    side = tmp_path / "t.json"
+    meta = json.loads(side.read_text())
+    del meta["csv_sha256"]
+    side.write_text(json.dumps(meta))
+    with pytest.raises(cache.CacheError, match="csv_sha256"):
+        cache.read_table("t", tmp_path)
+    assert not cache.cached_table("t", {"seed": 0}, _Compute(0), tmp_path)[2]
+
+
+def test_a_kill_between_the_two_writes_leaves_no_valid_pair(tmp_path,
+                                                            monkeypatch):
+    """The bug of issue 13: a kill after the CSV of seed 5 was written left
+    the sidecar of seed 0 validating it.  Now the old sidecar goes first,
+    and the digest would catch it anyway."""
+    cache.cached_table("t", {"seed": 0}, _Compute(0), tmp_path)
+    real = cache.atomic_write
+
+    def killed(path, data):
+        if str(path).endswith(".json"):
+            raise KeyboardInterrupt("killed between the two writes")
+        return real(path, data)
+
+    monkeypatch.setattr(cache, "atomic_write", killed)
+    with pytest.raises(KeyboardInterrupt):
+        cache.cached_table("t", {"seed": 5}, _Compute(5), tmp_path)
+    monkeypatch.setattr(cache, "atomic_write", real)
+    assert not (tmp_path / "t.json").exists()
+    assert not list(tmp_path.glob("*.tmp*"))      # no temporary left over
+    with pytest.raises(cache.CacheError, match="sidecar t.json is missing"):
+        cache.read_table("t", tmp_path)
+    for seed in (0, 5):
+        comp = _Compute(seed)
+        table, _, reused = cache.cached_table("t", {"seed": seed}, comp,
+                                              tmp_path)
+        assert not reused and comp.calls == 1
+        pd.testing.assert_frame_equal(table, _table(seed))
+
+
+def test_the_old_sidecar_beside_another_runs_csv_is_refused(tmp_path):
+    """Even with the old ordering's leftovers (seed 0's sidecar, seed 5's
+    CSV) the digest refuses the pair."""
+    cache.cached_table("t", {"seed": 0}, _Compute(0), tmp_path)
+    old_side = (tmp_path / "t.json").read_text()
+    cache.cached_table("t", {"seed": 5}, _Compute(5), tmp_path)
+    (tmp_path / "t.json").write_text(old_side)
+    comp = _Compute(0)
+    table, _, reused = cache.cached_table("t", {"seed": 0}, comp, tmp_path)
+    assert not reused and comp.calls == 1
+    pd.testing.assert_frame_equal(table, _table(0))
+
+
+def _copy_committed(name, tmp_path):
+    for ext in (".csv", ".json"):
+        (tmp_path / f"{name}{ext}").write_bytes(
+            (cache.RESULTS_DIR / f"{name}{ext}").read_bytes())
+    return tmp_path / f"{name}.csv"
+
+
+def test_read_cached_grow_refuses_an_edited_committed_run(tmp_path):
+    """The issue's example: one value raised by 10 turned 0.29 dB of growth
+    into 10.29 dB; now it is refused."""
+    csv = _copy_committed("year_passenger", tmp_path)
+    assert growth.read_cached_grow("year_passenger", tmp_path) is not None
+    csv.write_text(_edit_value(csv.read_text()))
+    with pytest.raises(cache.CacheError, match="year_passenger.csv"):
+        growth.read_cached_grow("year_passenger", tmp_path)
+
+
+def test_read_cached_sweep_refuses_swapped_rows(tmp_path):
+    from railcorr import sweep
+
+    csv = _copy_committed("05_pads", tmp_path)
+    assert sweep.read_cached("05_pads", tmp_path) is not None
+    csv.write_text(_swap_rows(csv.read_text()))
+    with pytest.raises(cache.CacheError, match="05_pads.csv"):
+        sweep.read_cached("05_pads", tmp_path)
+
+
+def test_read_comparison_refuses_truncated_digits(tmp_path):
+    from railcorr import linear
+
+    csv = _copy_committed(linear.COMPARISON_NAME, tmp_path)
+    csv.write_text(_truncate_digits(csv.read_text()))
+    with pytest.raises(cache.CacheError, match="SHA-256"):
+        linear.read_comparison(tmp_path)
