@@ -1,4 +1,5 @@
-"""``python -m railcorr reproduce [--quick] [--out DIR]`` (see railcorr.reproduce)."""
+"""``python -m railcorr reproduce [--quick] [--out DIR]`` and
+``python -m railcorr verify [DIR]`` (see railcorr.reproduce)."""
 
 import sys
 

@@ -1,4 +1,5 @@
-"""Headless reproduction: ``python -m railcorr reproduce [--quick] [--out DIR]``.
+"""Headless reproduction: ``python -m railcorr reproduce [--quick] [--out DIR]``,
+and ``python -m railcorr verify [DIR]``, the check of the committed caches.
 
 Computes the figures and tables of the notebooks at full fidelity (or in
 quick mode), writes PNG figures and CSV tables to ``DIR`` (default
@@ -197,6 +198,33 @@ def reproduce(out: Path, quick: bool) -> pd.DataFrame:
     return summary
 
 
+def verify(directory=None) -> int:
+    """``python -m railcorr verify``: check every cache pair; 1 if any is bad.
+
+    Every pair in ``directory`` (default the committed caches,
+    :data:`railcorr.cache.RESULTS_DIR`) must prove its contents: the
+    SHA-256 of the CSV bytes, its shape, index and columns, and the hash of
+    its own parameter record as its sidecar states them
+    (:func:`railcorr.cache.verify`).  Prints one line per pair.
+    """
+    directory = cache.RESULTS_DIR if directory is None else Path(directory)
+    if not directory.is_dir():
+        print(f"verify: {directory} is not a folder", file=sys.stderr)
+        return 2
+    problems = dict(cache.verify(directory))
+    names = sorted({p.stem for p in directory.glob("*.json")}
+                   | {p.stem for p in directory.glob("*.csv")})
+    bad = {Path(p).stem for p in problems}
+    for name in names:
+        if name not in bad:
+            print(f"ok   {directory / name}.csv")
+    for path, why in problems.items():
+        print(f"BAD  {path}: {why}")
+    print(f"{len(names) - len(bad)} of {len(names)} caches in {directory} "
+          f"prove their contents")
+    return 1 if problems else 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m railcorr")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -205,7 +233,13 @@ def main(argv=None) -> int:
                     help="small cases, same code (the CI mode)")
     rp.add_argument("--out", default="reproduction", type=Path,
                     help="output folder (default: reproduction/)")
+    vf = sub.add_parser("verify", help="check that every cache proves its "
+                        "contents (exit 1 naming any that does not)")
+    vf.add_argument("directory", nargs="?", type=Path, default=None,
+                    help=f"folder of caches (default: {cache.RESULTS_DIR})")
     args = ap.parse_args(argv)
+    if args.command == "verify":
+        return verify(args.directory)
     summary = reproduce(args.out, args.quick)
     with pd.option_context("display.width", 120):
         print(summary.round(2).to_string(index=False))

@@ -249,3 +249,18 @@ def test_read_comparison_refuses_truncated_digits(tmp_path):
     csv.write_text(_truncate_digits(csv.read_text()))
     with pytest.raises(cache.CacheError, match="SHA-256"):
         linear.read_comparison(tmp_path)
+
+
+def test_verify_command_names_the_bad_file_and_exits_nonzero(tmp_path,
+                                                              capsys):
+    _copy_committed("year_freight", tmp_path)
+    csv = _copy_committed("fig4a_wear_spectra", tmp_path)
+    assert reproduce.main(["verify", str(tmp_path)]) == 0
+    assert "2 of 2 caches" in capsys.readouterr().out
+    csv.write_text(_swap_rows(csv.read_text()))
+    (tmp_path / "orphan.csv").write_text("x,y\n1,2\n")
+    assert reproduce.main(["verify", str(tmp_path)]) == 1
+    out = capsys.readouterr().out
+    assert "BAD" in out and str(csv) in out and "orphan.csv" in out
+    assert "ok   " + str(tmp_path / "year_freight.csv") in out
+    assert "1 of 3 caches" in out
