@@ -54,6 +54,7 @@ import numpy as np
 import pandas as pd
 
 from railcorr import params, remedies
+from railcorr.cache import atomic_write
 from railcorr import roughness as rough
 from railcorr import track as trk
 from railcorr.data import quick_mode
@@ -347,10 +348,9 @@ def settings_table(settings: Settings | None = None) -> pd.DataFrame:
 
 
 def save_settings(settings: Settings, path) -> Path:
-    """Write :meth:`Settings.to_json` to ``path``; returns the path."""
-    path = Path(path)
-    path.write_text(settings.to_json(), encoding="utf-8")
-    return path
+    """Write :meth:`Settings.to_json` to ``path``, atomically (whole or
+    absent, :func:`railcorr.cache.atomic_write`); returns the path."""
+    return atomic_write(Path(path), settings.to_json())
 
 
 def load_settings(path) -> Settings:

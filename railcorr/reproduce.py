@@ -27,9 +27,8 @@ from railcorr import track as trk
 
 
 def _save(fig, path: Path):
-    tmp = path.with_suffix(".tmp.png")
-    fig.savefig(tmp, dpi=110, bbox_inches="tight")
-    tmp.replace(path)
+    with cache.atomic_output(path) as tmp:
+        fig.savefig(tmp, dpi=110, bbox_inches="tight", format="png")
     import matplotlib.pyplot as plt
 
     plt.close(fig)

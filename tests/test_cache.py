@@ -264,3 +264,63 @@ def test_verify_command_names_the_bad_file_and_exits_nonzero(tmp_path,
     assert "BAD" in out and str(csv) in out and "orphan.csv" in out
     assert "ok   " + str(tmp_path / "year_freight.csv") in out
     assert "1 of 3 caches" in out
+
+
+# --------------------------------------------------------------------------
+# every file written whole or not at all
+# --------------------------------------------------------------------------
+
+def _half_write_then_die(self, data):
+    """Path.write_bytes that is killed after half the bytes."""
+    with open(self, "wb") as fh:
+        fh.write(data[: len(data) // 2])
+    raise KeyboardInterrupt("killed mid-write")
+
+
+def test_atomic_output_keeps_the_old_file_when_the_writer_dies(tmp_path):
+    path = tmp_path / "x.csv"
+    cache.atomic_write(path, "old\n")
+    with pytest.raises(KeyboardInterrupt):
+        with cache.atomic_output(path) as tmp:
+            assert tmp.parent == tmp_path and tmp.suffix == ".csv"
+            tmp.write_text("half")
+            raise KeyboardInterrupt
+    assert path.read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["x.csv"]
+
+
+def test_settings_file_is_written_atomically(tmp_path, monkeypatch):
+    from railcorr import dashboard as dash
+
+    path = dash.save_settings(dash.Settings(), tmp_path / "s.json")
+    before = path.read_bytes()
+    monkeypatch.setattr("pathlib.Path.write_bytes", _half_write_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        dash.save_settings(dash.Settings(speed_kmh=80.0), path)
+    assert path.read_bytes() == before
+    assert dash.load_settings(path) == dash.Settings()
+    assert [p.name for p in tmp_path.iterdir()] == ["s.json"]
+
+
+def test_readme_figure_is_written_atomically(tmp_path, monkeypatch):
+    import matplotlib.figure
+    import matplotlib.pyplot as plt
+
+    from railcorr.plotting import track as ptrack
+
+    path = tmp_path / "readme_mobility.png"
+    plt.close(ptrack.save_readme_figure(path))
+    before = path.read_bytes()
+    assert before[:8] == b"\x89PNG\r\n\x1a\n"
+
+    def dies(self, fname, **kw):
+        with open(fname, "wb") as fh:
+            fh.write(before[:100])
+        raise KeyboardInterrupt("killed mid-savefig")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", dies)
+    with pytest.raises(KeyboardInterrupt):
+        ptrack.save_readme_figure(path)
+    plt.close("all")
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == [path.name]

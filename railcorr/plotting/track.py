@@ -333,14 +333,16 @@ def save_readme_figure(path, track=None):
     Parameters
     ----------
     path : str or os.PathLike
-        PNG file to write (the README uses ``data/figures/readme_mobility.png``).
+        PNG file to write (the README uses ``data/figures/readme_mobility.png``),
+        atomically (:func:`railcorr.cache.atomic_output`).
     track : railcorr.params.Track, optional
         Defaults to :data:`railcorr.params.SILENT_TRACK`.
     """
-    import numpy as np
+    from pathlib import Path
 
     from railcorr import params
     from railcorr import track as trk
+    from railcorr.cache import atomic_output
 
     track = params.SILENT_TRACK if track is None else track
     f = np.geomspace(20.0, 3000.0, 800)
@@ -348,5 +350,7 @@ def save_readme_figure(path, track=None):
               "at midspan": (f, trk.mobility(track, f, "midspan"))}
     fig, _ = plot_mobility(curves)
     fig.set_size_inches(7.0, 4.5)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    with atomic_output(path) as tmp:        # whole or absent, never 0 bytes
+        fig.savefig(tmp, dpi=110, bbox_inches="tight",
+                    format=Path(path).suffix.lstrip(".") or None)
     return fig
