@@ -33,20 +33,22 @@ import dataclasses
 import inspect
 import os
 from dataclasses import dataclass, field
+from typing import Sequence
 
 import numpy as np
 import pandas as pd
 
 from railcorr import passage as psg
-from railcorr.cache import (RESULTS_DIR, cached_table, parameter_hash,
-                            plain, read_table)
 from railcorr import roughness as rough
 from railcorr import wear as wr
+from railcorr.cache import (RESULTS_DIR, cached_table, parameter_hash,
+                            plain, read_table)
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
            "cached_table", "cached_grow", "read_cached_grow", "energy_mean",
-           "RESULTS_DIR"]
+           "RESULTS_DIR", "runaway_step", "growth_versus_scale",
+           "wear_coefficient_for_growth"]
 
 @dataclass
 class GrowthResult:
@@ -415,3 +417,111 @@ def read_cached_grow(name: str, directory=None):
     table, meta = got
     mean, spread = _split(table)
     return mean, spread, meta
+
+
+# --------------------------------------------------------------------------
+# analysis of a run: the runaway detector and the Cw calibration
+# --------------------------------------------------------------------------
+
+def runaway_step(spectra: pd.DataFrame, threshold_db: float = 1.0):
+    """The first step in which every band rises by more than ``threshold_db``.
+
+    Corrugation growth raises some bands; a step that lifts all of them at
+    once, the long waves the traffic does not wear included, is a runaway
+    of the scheme (the profile has left the range where the one-passage
+    wear times the passages of the step is meaningful), not growth.
+
+    Parameters
+    ----------
+    spectra : pandas.DataFrame, dB
+        Bands x steps (step 0 the initial).
+    threshold_db : float, dB
+
+    Returns
+    -------
+    int or None
+        The step (column position), or None when there is none.
+    """
+    rise = spectra.diff(axis=1).iloc[:, 1:]
+    bad = np.flatnonzero((rise > threshold_db).all(axis=0).to_numpy())
+    return int(bad[0]) + 1 if bad.size else None
+
+
+def _band_powers(result, scales: Sequence[float], lambda_min_m=0.010,
+                 lambda_max_m=0.100) -> np.ndarray:
+    """Band mean squares of r0 - k * wear (first step), (real, k, band)."""
+    out = []
+    for profs, wears in zip(result.profiles, result.wear):
+        r0, w = profs[0], wears[0]
+        out.append([10 ** (rough.band_levels(
+            rough.Profile(x=r0.x, r=r0.r - k * w.r), lambda_min_m=lambda_min_m,
+            lambda_max_m=lambda_max_m).to_numpy() / 10) for k in scales])
+    return np.asarray(out)
+
+
+def growth_versus_scale(result: GrowthResult, scales: Sequence[float]
+                        ) -> pd.DataFrame:
+    """Growth of each band after the first step with the wear scaled by k, dB.
+
+    Scaling the wear of a step by ``k`` is scaling the wear coefficient Cw
+    (the wear depth of one passage is proportional to Cw, and the dynamics
+    of the passage do not depend on it), so for a run of one step this is
+    the growth the scheme gives with ``k * Cw`` -- exactly, not a
+    linearisation.  Each realisation's band mean square of ``r0 - k dr`` is
+    computed and the energy mean over the realisations taken, as
+    :func:`grow` does.
+
+    Parameters
+    ----------
+    result : GrowthResult
+    scales : sequence of float
+        Factors on the wear coefficient.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: the scales; columns: band centre (m); growth in dB.
+    """
+    p = _band_powers(result, list(scales)).mean(axis=0)        # (k, band)
+    p0 = _band_powers(result, [0.0]).mean(axis=0)[0]
+    bands = result.spectra.index
+    return pd.DataFrame(10 * np.log10(p / p0), index=pd.Index(
+        list(scales), name="Cw scale"), columns=bands)
+
+
+def wear_coefficient_for_growth(result: GrowthResult, band_m: float,
+                                target_db: float, coefficient: float) -> dict:
+    """The wear coefficient that gives ``target_db`` in one band, one step.
+
+    The energy-mean band mean square after the step is exactly quadratic in
+    the scale ``k`` of Cw, ``P(k) = P0 - 2 k B + k^2 C`` (``B``: correlation
+    of roughness and wear in the band, ``C``: the wear's own band power), so
+    the growth in dB, ``10 log10(P(k)/P0)``, is not linear in Cw.  The
+    smallest positive root of ``P(k) = P0 10^(target/10)`` is returned.
+
+    Parameters
+    ----------
+    result : GrowthResult
+        A run of one step (for more steps the intermediate profiles depend
+        on Cw and this is only the first-step estimate).
+    band_m : float, m
+        A band centre of ``result.spectra``.
+    target_db : float, dB
+    coefficient : float, kg/(N m)
+        The Cw the run used.
+
+    Returns
+    -------
+    dict
+        ``scale``, ``coefficient`` (kg/(N m)), and the band's ``P0``,
+        ``B``, ``C`` (um^2).
+    """
+    j = int(np.argmin(np.abs(np.asarray(result.spectra.index) - band_m)))
+    p = _band_powers(result, [0.0, 1.0, 2.0]).mean(axis=0)[:, j]
+    p0, c = p[0], 0.5 * (p[2] - 2 * p[1] + p[0])
+    b = 0.5 * (p0 + c - p[1])
+    roots = np.roots([c, -2 * b, p0 * (1 - 10 ** (target_db / 10))])
+    roots = np.sort(roots[np.isreal(roots)].real)
+    k = roots[roots > 0][0] if np.any(roots > 0) else np.nan
+    return {"scale": float(k), "coefficient": float(k * coefficient),
+            "P0": float(p0), "B": float(b), "C": float(c)}

@@ -1,0 +1,58 @@
+"""The analysis that moved below the figures: the runaway detector and
+the Cw calibration."""
+
+import types
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from railcorr import growth
+from railcorr import roughness as rough
+
+
+def _spectra(rises):
+    """Bands x steps, each step adding ``rises[k]`` (per band) in dB."""
+    bands = rough.initial_spectrum().index
+    levels = [np.zeros(len(bands))]
+    for r in rises:
+        levels.append(levels[-1] + np.broadcast_to(r, len(bands)))
+    return pd.DataFrame(np.array(levels).T, index=bands)
+
+
+def test_runaway_is_the_first_step_lifting_every_band():
+    n = len(rough.initial_spectrum())
+    growth_only = np.where(np.arange(n) > n // 2, 3.0, 0.0)  # short waves
+    assert growth.runaway_step(_spectra([growth_only] * 4)) is None
+    spectra = _spectra([growth_only, growth_only, 2.0, 5.0])
+    assert growth.runaway_step(spectra) == 3
+    assert growth.runaway_step(spectra, threshold_db=3.0) == 4
+
+
+def _fake_run(seed=0, n_real=3):
+    """A one-step 'growth run': profiles r0 and a wear that is in part the
+    roughness itself (as a wear that grows it) and in part independent."""
+    spec = rough.initial_spectrum()
+    profs, wears = [], []
+    for i in range(n_real):
+        r0 = rough.synthesize(spec, 12.0, seed=seed + i)
+        other = rough.synthesize(spec, 12.0, seed=100 + seed + i)
+        w = rough.Profile(x=r0.x, r=-0.02 * r0.r + 0.01 * other.r)
+        profs.append([r0])
+        wears.append([w])
+    spectra = pd.DataFrame({0: spec, 1: spec})
+    return types.SimpleNamespace(profiles=profs, wear=wears, spectra=spectra)
+
+
+def test_cw_calibration_is_exact_for_one_step():
+    run = _fake_run()
+    band = run.spectra.index[5]
+    cal = growth.wear_coefficient_for_growth(run, band, 3.0, 1e-9)
+    # the scale found gives the target growth, exactly (quadratic in k)
+    got = growth.growth_versus_scale(run, [cal["scale"]])[band].iloc[0]
+    assert got == pytest.approx(3.0, abs=1e-9)
+    assert cal["coefficient"] == pytest.approx(cal["scale"] * 1e-9)
+    # a zero scale grows nothing; the growth is not linear in the scale
+    curve = growth.growth_versus_scale(run, [0.0, 1.0, 2.0])[band]
+    assert curve.iloc[0] == pytest.approx(0.0, abs=1e-12)
+    assert curve.iloc[2] != pytest.approx(2 * curve.iloc[1], rel=1e-3)
