@@ -13,25 +13,31 @@ The result is tidy: one row per variant and band, with the initial level,
 the level after the run, the growth and their spreads over the
 realisations.  :func:`cached_run` stores it under ``data/results/`` with
 the parameters and their hash, like :func:`railcorr.growth.cached_grow`.
+:func:`band_group`, :func:`reduction` and :func:`rank_remedies` turn sweep
+tables into the growth of a band group, each variant's reduction of it,
+and the ranking of the remedies.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
 from railcorr import cache
 from railcorr import growth as gr
+from railcorr import params
 from railcorr import passage as psg
 from railcorr import roughness as rough
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
 
 __all__ = ["Variant", "run", "cached_run", "read_cached", "variants_of",
-           "band_group", "reduction", "COLUMNS"]
+           "band_group", "reduction", "rank_remedies", "COLUMNS",
+           "QUICK_TRACK", "QUICK_NUMERICS"]
 
 #: Columns of a sweep table, in order.
 COLUMNS = ["parameter", "value", "unit", "label", "wavelength_m", "band_mm",
@@ -39,6 +45,12 @@ COLUMNS = ["parameter", "value", "unit", "label", "wavelength_m", "band_mm",
            "growth_spread_db", "n_realisations"]
 _NUMERIC = ["value", "wavelength_m", "initial_db", "level_db", "spread_db",
             "growth_db", "growth_spread_db", "n_realisations"]
+
+#: The small case of a quick sweep (the remedy explorer's live runs and
+#: notebook 05 in quick mode): Table 1's track on 20 bays ...
+QUICK_TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
+#: ... with the wear evaluated over 4 of them.
+QUICK_NUMERICS = psg.Numerics(evaluated_bays=4)
 
 
 @dataclass(frozen=True)
@@ -312,3 +324,62 @@ def reduction(table: pd.DataFrame, baseline: str = "baseline",
     g["uncertainty_db"] = np.sqrt(b["sem_db"] ** 2 + g["sem_db"] ** 2)
     g.loc[baseline, "uncertainty_db"] = 0.0
     return g
+
+
+def rank_remedies(tables: Mapping[str, pd.DataFrame],
+                  bands_mm=(25.0, 31.5, 40.0)) -> pd.DataFrame:
+    """Rank the remedies by their reduction of growth in a band group.
+
+    For every remedy the variant with the largest reduction is taken --
+    except where the variants are random realisations of one remedy (all
+    non-baseline variants share one ``value``, as the random sleeper
+    spacings do): then their mean reduction, with the standard deviation
+    between the realisations as the uncertainty.
+
+    Parameters
+    ----------
+    tables : mapping of remedy name to pandas.DataFrame
+        One sweep table (:func:`run`, :func:`cached_run`) per remedy, each
+        with a ``"baseline"`` variant.
+    bands_mm : sequence of float
+        The band group (:func:`reduction`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Sorted by reduction, largest first: remedy, variant, growth of
+        the baseline and of the variant, reduction and its uncertainty
+        (dB over the run), and how many variants it is chosen from.
+    """
+    rows = []
+    for name, t in tables.items():
+        red = reduction(t, bands_mm=bands_mm)
+        base = red.loc["baseline"]
+        others = red.drop(index="baseline")
+        if others.empty:
+            continue
+        if others["value"].nunique() == 1 and len(others) > 1:
+            rows.append({"remedy": name,
+                         "variant": f"{others['parameter'].iloc[0]} "
+                                    f"{others['value'].iloc[0]:g} "
+                                    f"{others['unit'].iloc[0]}, mean of "
+                                    f"{len(others)} tracks",
+                         "baseline growth, dB": base["growth_db"],
+                         "variant growth, dB": others["growth_db"].mean(),
+                         "reduction, dB": others["reduction_db"].mean(),
+                         "uncertainty, dB": float(np.hypot(
+                             others["reduction_db"].std(ddof=1),
+                             others["uncertainty_db"].mean()
+                             / np.sqrt(len(others)))),
+                         "variants": len(others)})
+            continue
+        best = others["reduction_db"].idxmax()
+        b = others.loc[best]
+        rows.append({"remedy": name, "variant": best,
+                     "baseline growth, dB": base["growth_db"],
+                     "variant growth, dB": b["growth_db"],
+                     "reduction, dB": b["reduction_db"],
+                     "uncertainty, dB": b["uncertainty_db"],
+                     "variants": len(others)})
+    out = pd.DataFrame(rows).sort_values("reduction, dB", ascending=False)
+    return out.reset_index(drop=True)

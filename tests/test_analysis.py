@@ -1,5 +1,5 @@
-"""The analysis that moved below the figures: the runaway detector and
-the Cw calibration."""
+"""The analysis that moved below the figures: the runaway detector, the
+Cw calibration and the remedy ranking."""
 
 import types
 
@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from railcorr import growth
+from railcorr import growth, sweep
 from railcorr import roughness as rough
 
 
@@ -56,3 +56,29 @@ def test_cw_calibration_is_exact_for_one_step():
     curve = growth.growth_versus_scale(run, [0.0, 1.0, 2.0])[band]
     assert curve.iloc[0] == pytest.approx(0.0, abs=1e-12)
     assert curve.iloc[2] != pytest.approx(2 * curve.iloc[1], rel=1e-3)
+
+
+def _sweep_table(name, growth_db_by_label, n=7, spread=0.5):
+    rows = []
+    for label, g in growth_db_by_label.items():
+        value = 0.0 if label == "baseline" else float(label.split()[-1])
+        for band in (25.0, 31.5, 40.0):
+            rows.append({"parameter": name, "value": value, "unit": "-",
+                         "label": label, "band_mm": band, "growth_db": g,
+                         "growth_spread_db": spread, "n_realisations": n})
+    return pd.DataFrame(rows)
+
+
+def test_remedies_are_ranked_by_their_best_reduction():
+    tables = {"pads": _sweep_table("pads", {"baseline": 5.0, "pads 1": 4.0,
+                                            "pads 2": 2.0}),
+              "damping": _sweep_table("damping", {"baseline": 5.0,
+                                                  "damping 1": 4.5})}
+    ranked = sweep.rank_remedies(tables)
+    assert list(ranked["remedy"]) == ["pads", "damping"]
+    assert list(ranked["variant"]) == ["pads 2", "damping 1"]
+    assert list(ranked["reduction, dB"]) == pytest.approx([3.0, 0.5])
+    # two independent standard errors of 0.5 / sqrt(7) / sqrt(3) each
+    sem = np.sqrt(3 * 0.5 ** 2 / 7) / 3
+    assert ranked["uncertainty, dB"].iloc[0] == pytest.approx(
+        np.sqrt(2) * sem)

@@ -13,7 +13,7 @@ def test_every_magnitude_extreme_builds_a_valid_variant(remedy):
     name, unit, (lo, hi, step), base, typical = remedies.MAGNITUDES[remedy]
     assert lo <= base <= hi and lo <= typical <= hi
     for m in (lo, hi, base, typical):
-        v = remedies.variant(remedy, m, wrem.QUICK_TRACK,
+        v = remedies.variant(remedy, m, sweep.QUICK_TRACK,
                              params.PASSENGER_TRAFFIC)
         assert isinstance(v, sweep.Variant) and v.value == m
         assert sum(t.passages_per_year for t in v.traffic) == pytest.approx(
@@ -22,12 +22,12 @@ def test_every_magnitude_extreme_builds_a_valid_variant(remedy):
         assert np.isfinite(tab.to_numpy()).all()
     for bad in (lo - step, hi + step, float("nan")):
         with pytest.raises(ValueError, match=rf"magnitude = .* {unit} .*allowed range"):
-            remedies.variant(remedy, bad, wrem.QUICK_TRACK,
+            remedies.variant(remedy, bad, sweep.QUICK_TRACK,
                              params.PASSENGER_TRAFFIC)
 
 
 def test_baseline_magnitude_leaves_the_physics_unchanged():
-    T, P, W = wrem.QUICK_TRACK, params.PASSENGER_TRAFFIC, params.WEAR
+    T, P, W = sweep.QUICK_TRACK, params.PASSENGER_TRAFFIC, params.WEAR
     for remedy in remedies.REMEDIES:
         base = remedies.MAGNITUDES[remedy][3]
         v = remedies.variant(remedy, base, T, P)
@@ -41,9 +41,9 @@ def test_baseline_magnitude_leaves_the_physics_unchanged():
 
 def test_explore_computes_the_live_growth_and_the_cached_column():
     fake = sweep.run([remedies.variant("white_etching_layer", 2.0,
-                                       wrem.QUICK_TRACK,
+                                       sweep.QUICK_TRACK,
                                        params.PASSENGER_TRAFFIC)],
-                     n_realisations=1, numerics=wrem.QUICK_NUMERICS,
+                     n_realisations=1, numerics=sweep.QUICK_NUMERICS,
                      executor="serial", progress=False)
     out = wrem.explore("white_etching_layer", 2.0, draw=False,
                        cached={"white_etching_layer": fake})

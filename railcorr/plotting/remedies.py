@@ -2,7 +2,8 @@
 
 They draw what :mod:`railcorr.sweep` and :mod:`railcorr.track` compute:
 the receptance of each variant's track, the growth per band of each
-variant with its error bar, and the ranking of the remedies.
+variant with its error bar, and the ranking of the remedies
+(:func:`railcorr.sweep.rank_remedies`).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from railcorr import track as trk
 from railcorr.plotting.roughness import band_axis
 
 __all__ = ["receptance_table", "plot_receptances", "plot_growth",
-           "growth_table", "summary", "plot_summary", "pinned_pinned_table"]
+           "growth_table", "plot_summary", "pinned_pinned_table"]
 
 
 def receptance_table(variants: Sequence, freqs_hz,
@@ -107,59 +108,9 @@ def growth_table(table: pd.DataFrame, bands_mm=(20.0, 25.0, 31.5, 40.0,
     return out.sort_index(ascending=False)
 
 
-def summary(tables: Mapping[str, pd.DataFrame],
-            bands_mm=(25.0, 31.5, 40.0)) -> pd.DataFrame:
-    """Rank the remedies by their reduction of growth in a band group.
-
-    For every remedy the variant with the largest reduction is taken --
-    except where the variants are random realisations of one remedy (all
-    non-baseline variants share one ``value``, as the random sleeper
-    spacings do): then their mean reduction, with the standard deviation
-    between the realisations as the uncertainty.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Sorted by reduction, largest first: remedy, variant, growth of
-        the baseline and of the variant, reduction and its uncertainty
-        (dB over the run), and how many variants it is chosen from.
-    """
-    rows = []
-    for name, t in tables.items():
-        red = sweep.reduction(t, bands_mm=bands_mm)
-        base = red.loc["baseline"]
-        others = red.drop(index="baseline")
-        if others.empty:
-            continue
-        if others["value"].nunique() == 1 and len(others) > 1:
-            rows.append({"remedy": name,
-                         "variant": f"{others['parameter'].iloc[0]} "
-                                    f"{others['value'].iloc[0]:g} "
-                                    f"{others['unit'].iloc[0]}, mean of "
-                                    f"{len(others)} tracks",
-                         "baseline growth, dB": base["growth_db"],
-                         "variant growth, dB": others["growth_db"].mean(),
-                         "reduction, dB": others["reduction_db"].mean(),
-                         "uncertainty, dB": float(np.hypot(
-                             others["reduction_db"].std(ddof=1),
-                             others["uncertainty_db"].mean()
-                             / np.sqrt(len(others)))),
-                         "variants": len(others)})
-            continue
-        best = others["reduction_db"].idxmax()
-        b = others.loc[best]
-        rows.append({"remedy": name, "variant": best,
-                     "baseline growth, dB": base["growth_db"],
-                     "variant growth, dB": b["growth_db"],
-                     "reduction, dB": b["reduction_db"],
-                     "uncertainty, dB": b["uncertainty_db"],
-                     "variants": len(others)})
-    out = pd.DataFrame(rows).sort_values("reduction, dB", ascending=False)
-    return out.reset_index(drop=True)
-
-
 def plot_summary(table: pd.DataFrame, ax=None, title: str = ""):
-    """Horizontal bars of :func:`summary`, with the uncertainty."""
+    """Horizontal bars of :func:`railcorr.sweep.rank_remedies`, with the
+    uncertainty."""
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 0.5 + 0.45 * len(table)))
     y = np.arange(len(table))[::-1]

@@ -16,7 +16,6 @@ Two plain functions, which the widget only calls:
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Mapping
 
 import ipywidgets as widgets
@@ -24,16 +23,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from railcorr import linear, params, passage, remedies, sweep
+from railcorr import linear, params, remedies, sweep
 from railcorr import roughness as rough
 from railcorr.plotting import remedies as prem
 from railcorr.plotting.roughness import band_axis
+from railcorr.sweep import QUICK_NUMERICS, QUICK_TRACK   # the live case
 
-__all__ = ["QUICK_TRACK", "QUICK_NUMERICS", "preview", "explore", "explorer"]
+__all__ = ["preview", "explore", "explorer"]
 
-#: The explorer's live case: a 20-bay model, 4 evaluated bays.
-QUICK_TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
-QUICK_NUMERICS = passage.Numerics(evaluated_bays=4)
 _FREQS = np.linspace(50.0, 2500.0, 981)
 
 
