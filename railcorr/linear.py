@@ -1856,11 +1856,9 @@ def fixed_load_check(track: Track, wheelset: Wheelset, speed_kmh: float,
     return td, complex(ours.iloc[0, int(position)])
 
 
-#: The paper's four cases of Fig. 4(a): label, wheelset, speed (km/h).
-PAPER_CASES = (("passenger 130", params.ICM3_PASSENGER, 130.0),
-               ("passenger 80", params.ICM3_PASSENGER, 80.0),
-               ("freight 80", params.LOCO1700_FREIGHT, 80.0),
-               ("freight 130", params.LOCO1700_FREIGHT, 130.0))
+#: The paper's four cases of Fig. 4(a), :data:`railcorr.passage.PAPER_CASES`
+#: (the one definition; :class:`railcorr.passage.Case` objects).
+PAPER_CASES = psg.PAPER_CASES
 
 #: Name of the stored full-fidelity comparison (``data/results/``).
 COMPARISON_NAME = "06_linear_vs_time_domain"
@@ -1891,7 +1889,7 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
     Parameters
     ----------
     track : railcorr.params.Track
-    cases : sequence of (label, Wheelset, speed_kmh)
+    cases : sequence of railcorr.passage.Case or (label, Wheelset, speed_kmh)
         Default :data:`PAPER_CASES`.
     seeds, level_offset_db, contact, wear, numerics, n_positions
         As :func:`time_domain_transfer`.
@@ -1918,7 +1916,9 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
     """
     from railcorr import cache
 
-    cases = [(str(label), ws, float(v)) for label, ws, v in cases]
+    cases = [(str(c.label), c.wheelset, float(c.speed_kmh))
+             if isinstance(c, psg.Case) else (str(c[0]), c[1], float(c[2]))
+             for c in cases]
     seeds = [int(s) for s in seeds]
     spec = rough.initial_spectrum() + float(level_offset_db)
     bl = dict(lambda_min_m=0.010, lambda_max_m=0.100)

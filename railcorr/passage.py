@@ -72,8 +72,8 @@ from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
 from railcorr import wear as wr
-from railcorr.params import (CONTACT, WEAR, Contact, Track, Wear, Wheelset,
-                             kmh)
+from railcorr.params import (CONTACT, ICM3_PASSENGER, LOCO1700_FREIGHT, WEAR,
+                             Contact, Track, Wear, Wheelset, kmh)
 
 try:  # the compiled kernel; without numba the fast solver runs interpreted
     import numba
@@ -86,7 +86,8 @@ except ImportError:  # pragma: no cover
 
 __all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
            "startup_transient",
-           "evaluation_window", "contact_period", "element_flexibility"]
+           "evaluation_window", "contact_period", "element_flexibility",
+           "Case", "PAPER_CASES", "profiles", "run_cases"]
 
 
 # --------------------------------------------------------------------------
@@ -1337,3 +1338,78 @@ def startup_transient(result: PassageResult):
                      "periodicity_error_N": float(np.abs(nxt[sel] - n[sel]).max()),
                      "sleeper_modulation_N": float(n[sel].max() - n[sel].min())})
     return pd.DataFrame(rows).rename_axis("bay")
+
+
+# --------------------------------------------------------------------------
+# Cases and their runs: the paper's four cases of Fig. 4(a)
+# --------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Case:
+    """One passage case: a wheelset at a speed (km/h), with a label.
+
+    Attributes
+    ----------
+    label : str
+    wheelset : railcorr.params.Wheelset
+    speed_kmh : float, km/h
+    target_key : str
+        The key of the paper's value for this case in
+        :func:`railcorr.paper_targets` (its peak wear band), or ``""``.
+    """
+
+    label: str
+    wheelset: Wheelset
+    speed_kmh: float
+    target_key: str = ""
+
+
+#: The paper's four cases of Fig. 4(a) -- passenger (ICM-III) and freight
+#: (loco 1700) at 130 and 80 km/h -- with the keys of their peak wear bands
+#: in :func:`railcorr.paper_targets`.  The one definition used by
+#: :mod:`railcorr.linear`, :mod:`railcorr.reproduce` and the notebooks.
+PAPER_CASES = (
+    Case("passenger 130", ICM3_PASSENGER, 130.0, "wear_peak_passenger_130_mm"),
+    Case("passenger 80", ICM3_PASSENGER, 80.0, "wear_peak_passenger_80_mm"),
+    Case("freight 80", LOCO1700_FREIGHT, 80.0, "wear_peak_freight_80_mm"),
+    Case("freight 130", LOCO1700_FREIGHT, 130.0, "wear_peak_freight_130_mm"))
+
+
+def profiles(track: Track, seeds: Sequence[int]) -> list:
+    """The initial-roughness profiles (Eq. 4) over the whole model, one per
+    seed."""
+    return [rough.synthesize(rough.initial_spectrum(), length_m=track.length,
+                             seed=int(s)) for s in seeds]
+
+
+def run_cases(track: Track, cases: Sequence[Case], profiles_: Sequence,
+              numerics: Numerics = Numerics(), contact: Contact = CONTACT,
+              progress: bool = True) -> dict:
+    """Simulate every case over every profile.
+
+    Parameters
+    ----------
+    track : railcorr.params.Track
+    cases : sequence of Case
+    profiles_ : sequence of railcorr.roughness.Profile
+        One per realisation (e.g. :func:`profiles`).
+    numerics : Numerics
+    contact : railcorr.params.Contact
+    progress : bool
+        Show a tqdm bar over the runs.
+
+    Returns
+    -------
+    dict
+        ``{case.label: [PassageResult, ...]}`` in the order of ``profiles_``.
+    """
+    runs = [(c, p) for c in cases for p in profiles_]
+    if progress:
+        from tqdm.auto import tqdm
+        runs = tqdm(runs, desc="passages")
+    out = {c.label: [] for c in cases}
+    for c, p in runs:
+        out[c.label].append(simulate(track, c.wheelset, p,
+                                     speed_kmh=c.speed_kmh, contact=contact,
+                                     numerics=numerics))
+    return out

@@ -1,5 +1,5 @@
-"""The analysis that moved below the figures: the runaway detector, the
-Cw calibration and the remedy ranking."""
+"""The analysis that moved below the figures: the paper's cases, the
+runaway detector, the Cw calibration and the remedy ranking."""
 
 import types
 
@@ -7,8 +7,24 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from railcorr import growth, sweep
+import railcorr
+from railcorr import growth, linear, params, passage, sweep
 from railcorr import roughness as rough
+
+
+def test_the_paper_cases_are_defined_once_with_their_targets():
+    cases = passage.PAPER_CASES
+    assert [(c.label, c.speed_kmh) for c in cases] == [
+        ("passenger 130", 130.0), ("passenger 80", 80.0),
+        ("freight 80", 80.0), ("freight 130", 130.0)]
+    assert {c.wheelset for c in cases[:2]} == {params.ICM3_PASSENGER}
+    assert {c.wheelset for c in cases[2:]} == {params.LOCO1700_FREIGHT}
+    targets = railcorr.paper_targets()["value"]
+    # the paper's peak bands (Fig. 4(a)) are nominal 1/3-octave labels
+    for c in cases:
+        assert targets[c.target_key] in rough.nominal_mm(
+            rough.initial_spectrum().index), c
+    assert linear.PAPER_CASES is passage.PAPER_CASES
 
 
 def _spectra(rises):

@@ -292,7 +292,7 @@ def test_stored_full_fidelity_comparison_near_the_peak():
     if table is None:
         pytest.skip("no stored full-fidelity comparison (run notebook 06 "
                     "with RAILCORR_QUICK=0)")
-    assert set(table["case"]) == {c[0] for c in lin.PAPER_CASES}
+    assert set(table["case"]) == {c.label for c in lin.PAPER_CASES}
     for case, g in table.groupby("case"):
         near = g["near_peak"].to_numpy(dtype=bool)
         longw = g["nominal_mm"].to_numpy() >= 63

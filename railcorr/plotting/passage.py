@@ -1,79 +1,26 @@
-"""Figures (and the small run loops behind them) for notebook 03.
+"""Figures (and the peak table behind them) for notebook 03.
 
 Only draws what :mod:`railcorr.passage` and :mod:`railcorr.track` compute:
 one passage against position (forces, creepage, frictional power, wear),
 the wear spectra of Fig. 4(a), and the receptance with the excitation
-frequencies ``v / lambda`` of the peak bands.
-
-:func:`run_cases` and :func:`peak_band_table` are notebook helpers (a loop
-over :func:`railcorr.passage.simulate` and a table of the spectra's
-maxima); they hold no physics.
+frequencies ``v / lambda`` of the peak bands.  The cases and their runs
+are :class:`railcorr.passage.Case`, :func:`railcorr.passage.run_cases`;
+:func:`peak_band_table` tabulates the spectra's maxima.
 """
 
 from __future__ import annotations
 
-import dataclasses
-from typing import Mapping, Sequence
+from typing import Mapping
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from railcorr import passage as psg
 from railcorr import roughness as rough
-from railcorr.params import CONTACT, Contact, Track, Wheelset
 from railcorr.plotting.roughness import band_axis
 
-__all__ = ["Case", "profiles", "run_cases", "peak_band_table",
-           "plot_passage_detail", "plot_wear_spectra", "plot_receptance"]
-
-
-@dataclasses.dataclass(frozen=True)
-class Case:
-    """One passage case: a wheelset at a speed (km/h), with a label."""
-
-    label: str
-    wheelset: Wheelset
-    speed_kmh: float
-
-
-def profiles(track: Track, seeds: Sequence[int]) -> list:
-    """The initial-roughness profiles (Eq. 4) over the whole model, one per seed."""
-    return [rough.synthesize(rough.initial_spectrum(), length_m=track.length,
-                             seed=int(s)) for s in seeds]
-
-
-def run_cases(track: Track, cases: Sequence[Case], profiles_: Sequence,
-              numerics: psg.Numerics = psg.Numerics(),
-              contact: Contact = CONTACT, progress: bool = True) -> dict:
-    """Simulate every case over every profile.
-
-    Parameters
-    ----------
-    track : railcorr.params.Track
-    cases : sequence of Case
-    profiles_ : sequence of railcorr.roughness.Profile
-        One per realisation (e.g. :func:`profiles`).
-    numerics : railcorr.passage.Numerics
-    contact : railcorr.params.Contact
-    progress : bool
-        Show a tqdm bar over the runs.
-
-    Returns
-    -------
-    dict
-        ``{case.label: [PassageResult, ...]}`` in the order of ``profiles_``.
-    """
-    runs = [(c, p) for c in cases for p in profiles_]
-    if progress:
-        from tqdm.auto import tqdm
-        runs = tqdm(runs, desc="passages")
-    out = {c.label: [] for c in cases}
-    for c, p in runs:
-        out[c.label].append(psg.simulate(track, c.wheelset, p,
-                                         speed_kmh=c.speed_kmh,
-                                         contact=contact, numerics=numerics))
-    return out
+__all__ = ["peak_band_table", "plot_passage_detail", "plot_wear_spectra",
+           "plot_receptance"]
 
 
 def peak_band_table(spectra: Mapping[str, pd.Series],
