@@ -3,13 +3,13 @@ and ``python -m railcorr verify [DIR]``, the check of the committed caches.
 
 Computes the figures and tables of the notebooks at full fidelity (or in
 quick mode), writes PNG figures and CSV tables to ``DIR`` (default
-``reproduction/``), and prints every reproduced quantity next to the
-paper's value.  Expensive results (wear spectra after one passage, growth
-over a year) go through :func:`railcorr.cache.cached_table`: full runs
-regenerate the committed caches under ``data/results/``; quick runs cache
-under ``DIR/cache``.  Each step writes its files atomically as soon as it
-is done, so an interrupted run loses nothing already written, and a rerun
-reuses every valid cache.
+``reproduction/``; without matplotlib the tables only, and it says so),
+and prints every reproduced quantity next to the paper's value.  Expensive
+results (wear spectra after one passage, growth over a year) go through
+:func:`railcorr.cache.cached_table`: full runs regenerate the committed
+caches under ``data/results/``; quick runs cache under ``DIR/cache``.  Each
+step writes its files atomically as soon as it is done, so an interrupted
+run loses nothing already written, and a rerun reuses every valid cache.
 """
 
 from __future__ import annotations
@@ -43,20 +43,21 @@ def _settings(quick: bool):
                 executor="serial" if quick else "process")
 
 
-def step_track(out: Path, quick: bool, rows: list):
+def step_track(out: Path, quick: bool, rows: list, figures: bool = True):
     """Notebook 01: characteristic frequencies and the mobility figure."""
-    from railcorr.plotting import track as ptrack
-
     res = trk.resonances(params.SILENT_TRACK)
     table = trk.paper_comparison(res)
     _csv(table, out / "01_characteristic_frequencies.csv")
-    fig = ptrack.save_readme_figure(out / "01_mobility.png")
-    import matplotlib.pyplot as plt
+    if figures:
+        import matplotlib.pyplot as plt
 
-    plt.close(fig)
-    if not quick:
-        ptrack.save_readme_figure(Path(cache.RESULTS_DIR).parent / "figures"
-                                  / "readme_mobility.png")
+        from railcorr.plotting import track as ptrack
+
+        plt.close(ptrack.save_readme_figure(out / "01_mobility.png"))
+        if not quick:
+            plt.close(ptrack.save_readme_figure(
+                Path(cache.RESULTS_DIR).parent / "figures"
+                / "readme_mobility.png"))
     s = res.as_series()
     t = paper_targets()["value"]
     for key in ("first_resonance_hz", "pad_resonance_hz", "pinned_pinned_hz",
@@ -65,10 +66,8 @@ def step_track(out: Path, quick: bool, rows: list):
             rows.append((key, float(s[key]), float(t[key]), "Hz"))
 
 
-def step_roughness(out: Path, quick: bool, rows: list):
+def step_roughness(out: Path, quick: bool, rows: list, figures: bool = True):
     """Notebook 02: the round trip of the initial spectrum over 20 bays."""
-    from railcorr.plotting import roughness as prough
-
     target = rough.initial_spectrum()
     length = 20 * params.SILENT_TRACK.sleeper.spacing
     spectra = [rough.band_levels(rough.synthesize(target, length, seed=s))
@@ -76,18 +75,18 @@ def step_roughness(out: Path, quick: bool, rows: list):
     table = rough.round_trip_table(target, spectra)
     _csv(table, out / "02_round_trip.csv")
     mean = rough.average_spectra(spectra)
-    ax = prough.plot_realisations(spectra, target, mean)
-    _save(ax.figure, out / "02_realisations.png")
+    if figures:
+        from railcorr.plotting import roughness as prough
+
+        ax = prough.plot_realisations(spectra, target, mean)
+        _save(ax.figure, out / "02_realisations.png")
     rows.append(("round trip, worst band of the 7-seed mean (dB)",
                  float(np.abs(mean - target).max()), 0.0, "dB"))
 
 
 def _wear_spectra(quick: bool, out: Path):
     st = _settings(quick)
-    cases = [("passenger 130", params.ICM3_PASSENGER, 130.0),
-             ("passenger 80", params.ICM3_PASSENGER, 80.0),
-             ("freight 80", params.LOCO1700_FREIGHT, 80.0),
-             ("freight 130", params.LOCO1700_FREIGHT, 130.0)]
+    cases = [(c.label, c.wheelset, c.speed_kmh) for c in passage.PAPER_CASES]
     num = passage.Numerics(evaluated_bays=st["bays"])
     record = {"cases": [(c[0], cache.plain(c[1]), c[2]) for c in cases],
               "track": cache.plain(params.SILENT_TRACK),
@@ -117,27 +116,25 @@ def _wear_spectra(quick: bool, out: Path):
     return cache.cached_table(name, record, compute, directory)[0]
 
 
-def step_passage(out: Path, quick: bool, rows: list):
+def step_passage(out: Path, quick: bool, rows: list, figures: bool = True):
     """Notebook 03: wear spectra after one passage (Fig. 4(a))."""
-    from railcorr.plotting import passage as ppass
-
     table = _wear_spectra(quick, out)
     _csv(table, out / "03_wear_spectra.csv")
-    spectra = {c: table[c] for c in table.columns}
-    ax = ppass.plot_wear_spectra(spectra, title="wear after one passage")
-    _save(ax.figure, out / "03_wear_spectra.png")
+    if figures:
+        from railcorr.plotting import passage as ppass
+
+        spectra = {c: table[c] for c in table.columns}
+        ax = ppass.plot_wear_spectra(spectra, title="wear after one passage")
+        _save(ax.figure, out / "03_wear_spectra.png")
     t = paper_targets()["value"]
-    keys = {"passenger 130": "wear_peak_passenger_130_mm",
-            "passenger 80": "wear_peak_passenger_80_mm",
-            "freight 80": "wear_peak_freight_80_mm",
-            "freight 130": "wear_peak_freight_130_mm"}
+    keys = {c.label: c.target_key for c in passage.PAPER_CASES}
     for label, key in keys.items():
         peak = float(rough.nominal_mm([table[label].idxmax()])[0])
         rows.append((f"wear peak band, {label} (mm)", peak, float(t[key]),
                      "mm"))
 
 
-def step_growth(out: Path, quick: bool, rows: list):
+def step_growth(out: Path, quick: bool, rows: list, figures: bool = True):
     """Notebook 04: one year of passenger and of freight traffic."""
     st = _settings(quick)
     num = passage.Numerics(evaluated_bays=st["bays"])
@@ -157,12 +154,13 @@ def step_growth(out: Path, quick: bool, rows: list):
                           "freight, 1 year": results["freight"][1]})
     table.index.name = "wavelength_m"
     _csv(table, out / "04_one_year.csv")
-    from railcorr.plotting import passage as ppass
+    if figures:
+        from railcorr.plotting import passage as ppass
 
-    ax = ppass.plot_wear_spectra({c: table[c] for c in table.columns},
-                                 title="roughness after one year")
-    ax.set_ylabel("roughness level, dB re 1 um")
-    _save(ax.figure, out / "04_one_year.png")
+        ax = ppass.plot_wear_spectra({c: table[c] for c in table.columns},
+                                     title="roughness after one year")
+        ax.set_ylabel("roughness level, dB re 1 um")
+        _save(ax.figure, out / "04_one_year.png")
     t = paper_targets()["value"]
     growth_pass = table["passenger, 1 year"] - table["initial"]
     band40 = table.index[np.argmin(np.abs(table.index - 0.0398))]
@@ -180,16 +178,36 @@ def step_growth(out: Path, quick: bool, rows: list):
 STEPS = [step_track, step_roughness, step_passage, step_growth]
 
 
-def reproduce(out: Path, quick: bool) -> pd.DataFrame:
-    """Run every step; return the summary table (also written as CSV)."""
-    import matplotlib
+#: What the headless run says when matplotlib is not installed.
+NO_FIGURES = ("matplotlib is not installed: the figures need matplotlib "
+              "(python -m pip install matplotlib); writing the CSV tables "
+              "only")
 
+
+def _figures() -> bool:
+    """True when matplotlib can be imported (then with the Agg backend)."""
+    try:
+        import matplotlib
+    except ImportError:
+        return False
     matplotlib.use("Agg")
+    return True
+
+
+def reproduce(out: Path, quick: bool) -> pd.DataFrame:
+    """Run every step; return the summary table (also written as CSV).
+
+    Without matplotlib every table is computed and written, and no figure
+    (a message says so).
+    """
+    figures = _figures()
+    if not figures:
+        print(NO_FIGURES, flush=True)
     out.mkdir(parents=True, exist_ok=True)
     rows: list = []
     for step in STEPS:
         print(f"-- {step.__doc__.splitlines()[0]}", flush=True)
-        step(out, quick, rows)
+        step(out, quick, rows, figures=figures)
     summary = pd.DataFrame(rows, columns=["quantity", "railcorr", "paper",
                                           "unit"])
     summary["difference"] = summary["railcorr"] - summary["paper"]
@@ -242,7 +260,11 @@ def main(argv=None) -> int:
     summary = reproduce(args.out, args.quick)
     with pd.option_context("display.width", 120):
         print(summary.round(2).to_string(index=False))
-    print(f"figures and tables in {args.out}/")
+    if _figures():
+        print(f"figures and tables in {args.out}/")
+    else:
+        print(f"tables in {args.out}/ ({NO_FIGURES.split(':')[0]}: no "
+              "figures)")
     return 0
 
 

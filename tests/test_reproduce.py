@@ -1,30 +1,86 @@
-"""The headless reproduction runs end to end (quick mode) and reuses caches."""
+"""The headless reproduction runs end to end (quick mode) without
+matplotlib, then with it reuses every cache and adds the figures.
+
+Cost: one quick reproduction (about a minute on one core; two minutes on
+a loaded machine) in a subprocess that hides matplotlib; the second run,
+with figures, reuses its caches and takes a few seconds.
+"""
 
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from railcorr import reproduce
 
+TABLES = ("01_characteristic_frequencies.csv", "02_round_trip.csv",
+          "03_wear_spectra.csv", "04_one_year.csv", "summary.csv")
+FIGURES = ("01_mobility.png", "02_realisations.png", "03_wear_spectra.png",
+           "04_one_year.png")
 
-def test_quick_reproduction_writes_every_table_and_figure(tmp_path):
-    summary = reproduce.reproduce(tmp_path, quick=True)
-    for name in ("01_characteristic_frequencies.csv", "01_mobility.png",
-                 "02_round_trip.csv", "02_realisations.png",
-                 "03_wear_spectra.csv", "03_wear_spectra.png",
-                 "04_one_year.csv", "04_one_year.png", "summary.csv"):
-        assert (tmp_path / name).stat().st_size > 0, name
-    assert {"quantity", "railcorr", "paper", "difference"} <= set(summary)
+#: Run ``python -m railcorr reproduce --quick --out OUT`` with matplotlib
+#: hidden by a meta-path finder, as on a machine without it.
+HEADLESS = """
+import sys
+
+class NoMatplotlib:
+    def find_spec(self, name, path=None, target=None):
+        if name == "matplotlib" or name.startswith("matplotlib."):
+            raise ModuleNotFoundError(f"No module named {name!r}", name=name)
+        return None
+
+sys.meta_path.insert(0, NoMatplotlib())
+from railcorr.reproduce import main
+code = main(["reproduce", "--quick", "--out", sys.argv[1]])
+assert not any(m.startswith("matplotlib") for m in sys.modules), "imported"
+sys.exit(code)
+"""
+
+
+@pytest.fixture(scope="module")
+def headless(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduction")
+    root = str(Path(__file__).resolve().parents[1])
+    env = dict(os.environ, RAILCORR_QUICK="1",
+               PYTHONPATH=os.pathsep.join(
+                   [root] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
+    run = subprocess.run([sys.executable, "-c", HEADLESS, str(out)],
+                         capture_output=True, text=True, env=env,
+                         timeout=1800)
+    return out, run
+
+
+def test_quick_reproduction_runs_without_matplotlib(headless):
+    out, run = headless
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert reproduce.NO_FIGURES in run.stdout
+    for name in TABLES:
+        assert (out / name).stat().st_size > 0, name
+    assert not list(out.glob("*.png"))
+    summary = pd.read_csv(out / "summary.csv", index_col=0)
     # the paper's passenger band at 130 km/h is reproduced
-    row = summary.set_index("quantity").loc[
-        "wear peak band, passenger 130 (mm)"]
+    row = summary.loc["wear peak band, passenger 130 (mm)"]
     assert row["railcorr"] == row["paper"] == 31.5
-    # caches carry their provenance and are reused on a rerun
-    meta = json.loads((tmp_path / "cache" / "year_passenger_quick.json")
+    # caches carry their provenance
+    meta = json.loads((out / "cache" / "year_passenger_quick.json")
                       .read_text())
     assert len(meta["hash"]) == 64 and "railcorr_version" in meta
-    before = (tmp_path / "cache" / "fig4a_wear_spectra_quick.csv").stat()
-    again = reproduce.reproduce(tmp_path, quick=True)
-    after = (tmp_path / "cache" / "fig4a_wear_spectra_quick.csv").stat()
+
+
+def test_a_rerun_with_matplotlib_reuses_the_caches_and_adds_figures(
+        headless):
+    out, run = headless
+    assert run.returncode == 0, run.stderr[-3000:]
+    before = (out / "cache" / "fig4a_wear_spectra_quick.csv").stat()
+    headless_summary = (out / "summary.csv").read_text()
+    summary = reproduce.reproduce(out, quick=True)
+    after = (out / "cache" / "fig4a_wear_spectra_quick.csv").stat()
     assert after.st_mtime_ns == before.st_mtime_ns
-    pd.testing.assert_frame_equal(summary, again)
+    for name in FIGURES:
+        assert (out / name).read_bytes()[:4] == b"\x89PNG", name
+    assert {"quantity", "railcorr", "paper", "difference"} <= set(summary)
+    assert (out / "summary.csv").read_text() == headless_summary
