@@ -25,6 +25,10 @@ the CSV must be: the SHA-256 of its bytes, its shape, index and columns.
 * ``python -m railcorr verify`` checks every pair under
   :data:`RESULTS_DIR` (:func:`verify`).
 
+The caches live in :data:`RESULTS_DIR` (:func:`results_dir`): the
+committed ``data/results/`` of the working copy, ``$RAILCORR_RESULTS`` when
+set, or ``~/.cache/railcorr/results`` for a non-editable install.
+
 :func:`railcorr.growth.cached_grow`, :func:`railcorr.sweep.cached_run`,
 :func:`railcorr.linear.compare_time_domain` and :mod:`railcorr.reproduce`
 all go through :func:`cached_table`.
@@ -45,13 +49,36 @@ import numpy as np
 import pandas as pd
 
 from railcorr import roughness as rough
+from railcorr.data import SOURCE_DATA_DIR
 
-__all__ = ["RESULTS_DIR", "plain", "parameter_hash", "atomic_output",
+__all__ = ["RESULTS_DIR", "results_dir", "plain", "parameter_hash", "atomic_output",
            "atomic_write",
            "CacheError", "read_table", "write_pair", "cached_table",
            "verify", "exact_bands", "sha256", "sidecar"]
 
-RESULTS_DIR = Path(__file__).resolve().parent.parent / "data" / "results"
+
+
+def results_dir() -> Path:
+    """Where caches are read and written by default.
+
+    1. ``$RAILCORR_RESULTS``, when set;
+    2. in railcorr's working copy (an editable install), the committed
+       caches in ``data/results/``;
+    3. otherwise (a non-editable install) ``$XDG_CACHE_HOME/railcorr/results``,
+       by default ``~/.cache/railcorr/results``.
+    """
+    env = os.environ.get("RAILCORR_RESULTS", "").strip()
+    if env:
+        return Path(env).expanduser()
+    if SOURCE_DATA_DIR is not None:
+        return SOURCE_DATA_DIR / "results"
+    base = os.environ.get("XDG_CACHE_HOME", "").strip()
+    return (Path(base) if base else Path.home() / ".cache") / "railcorr" / \
+        "results"
+
+
+#: The default folder of the caches, :func:`results_dir` at import.
+RESULTS_DIR = results_dir()
 
 
 def plain(obj):

@@ -6,10 +6,12 @@ quick mode), writes PNG figures and CSV tables to ``DIR`` (default
 ``reproduction/``; without matplotlib the tables only, and it says so),
 and prints every reproduced quantity next to the paper's value.  Expensive
 results (wear spectra after one passage, growth over a year) go through
-:func:`railcorr.cache.cached_table`: full runs regenerate the committed
-caches under ``data/results/``; quick runs cache under ``DIR/cache``.  Each
-step writes its files atomically as soon as it is done, so an interrupted
-run loses nothing already written, and a rerun reuses every valid cache.
+:func:`railcorr.cache.cached_table`: full runs regenerate the caches in
+:data:`railcorr.cache.RESULTS_DIR` (in the working copy the committed
+``data/results/``, and the README figure in ``data/figures/``); quick runs
+cache under ``DIR/cache``.  Each step writes its files atomically as soon
+as it is done, so an interrupted run loses nothing already written, and a
+rerun reuses every valid cache.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import pandas as pd
 from railcorr import cache, growth, params, passage, paper_targets
 from railcorr import roughness as rough
 from railcorr import track as trk
+from railcorr.data import SOURCE_DATA_DIR
 
 
 def _save(fig, path: Path):
@@ -54,10 +57,9 @@ def step_track(out: Path, quick: bool, rows: list, figures: bool = True):
         from railcorr.plotting import track as ptrack
 
         plt.close(ptrack.save_readme_figure(out / "01_mobility.png"))
-        if not quick:
+        if not quick and SOURCE_DATA_DIR is not None:   # a working copy
             plt.close(ptrack.save_readme_figure(
-                Path(cache.RESULTS_DIR).parent / "figures"
-                / "readme_mobility.png"))
+                SOURCE_DATA_DIR / "figures" / "readme_mobility.png"))
     s = res.as_series()
     t = paper_targets()["value"]
     for key in ("first_resonance_hz", "pad_resonance_hz", "pinned_pinned_hz",

@@ -49,7 +49,7 @@ from typing import Iterable, Sequence
 import numpy as np
 import pandas as pd
 
-from railcorr.data import data_path
+from railcorr.data import read_reference_csv
 
 __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE",
@@ -1336,7 +1336,8 @@ def iso3095_limit() -> pd.Series:
     Returns
     -------
     pandas.Series
-        Spectrum, dB re 1 um (``data/iso3095_limit.csv``).
+        Spectrum, dB re 1 um (``railcorr/tables/iso3095_limit.csv``,
+        package data).
 
     References
     ----------
@@ -1344,7 +1345,7 @@ def iso3095_limit() -> pd.Series:
     REFERENCE_DATA.md (agreed by phonometry and NoiseModelling's CNOSSOS-EU
     2020 data).
     """
-    table = pd.read_csv(data_path("iso3095_limit.csv"), comment="#")
+    table = read_reference_csv("iso3095_limit.csv")
     missing = {"wavelength_mm", "level_db"} - set(table.columns)
     if missing:
         raise ValueError(f"iso3095_limit.csv lacks columns {sorted(missing)}")
@@ -1365,9 +1366,10 @@ def cnossos_contact_filter() -> pd.DataFrame:
     ----------
     CNOSSOS-EU / IMAGINE contact filter for a 920 mm wheel, from the 2-D
     distributed-spring model of Ford & Thompson (2006), as tabulated in
-    REFERENCE_DATA.md (``data/contact_filter_cnossos.csv``).
+    REFERENCE_DATA.md (``railcorr/tables/contact_filter_cnossos.csv``,
+    package data).
     """
-    table = pd.read_csv(data_path("contact_filter_cnossos.csv"), comment="#")
+    table = read_reference_csv("contact_filter_cnossos.csv")
     missing = {"wavelength_mm", "wheel_load_kN", "filter_db"} \
         - set(table.columns)
     if missing:

@@ -1293,7 +1293,7 @@ def paper_comparison(res: Resonances, targets=None):
 
     References
     ----------
-    ``data/paper_targets.csv`` (paper Sect. 4; MODEL.md Sect. 1).
+    ``railcorr/tables/paper_targets.csv`` (paper Sect. 4; MODEL.md Sect. 1).
     """
     import pandas as pd
 
