@@ -43,6 +43,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
+from railcorr.cache import atomic_write
 from railcorr.params import Track
 from railcorr.track import Position, mobility
 
@@ -241,15 +242,15 @@ def write_mobility_csv(data: pd.DataFrame, path, comment: str = "") -> Path:
     Returns
     -------
     pathlib.Path
+        The path, written atomically (whole or absent,
+        :func:`railcorr.cache.atomic_write`).
     """
     data = check_mobility(data, min_points=1, min_band_ratio=1.0)
     path = Path(path)
     lines = [f"# {ln}" for ln in comment.splitlines() if ln.strip()]
     body = data.to_csv(index=False, float_format="%.6e",
                        lineterminator="\n")
-    path.write_text("\n".join(lines + [body.rstrip("\n")]) + "\n",
-                    encoding="utf-8")
-    return path
+    return atomic_write(path, "\n".join(lines + [body.rstrip("\n")]) + "\n")
 
 
 def support_values(track: Track) -> pd.Series:

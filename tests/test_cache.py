@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 
 from railcorr import cache, growth, params, passage, reproduce
+from railcorr import data as railcorr_data
 from railcorr import roughness as rough
 
 COMMITTED = sorted(cache.RESULTS_DIR.glob("*.json"))
@@ -324,3 +325,17 @@ def test_readme_figure_is_written_atomically(tmp_path, monkeypatch):
     plt.close("all")
     assert path.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == [path.name]
+
+
+def test_mobility_csv_is_written_atomically(tmp_path, monkeypatch):
+    from railcorr import tuning
+
+    data = tuning.read_mobility_csv(
+        railcorr_data.data_path(tuning.EXAMPLE_CSV))
+    path = tuning.write_mobility_csv(data, tmp_path / "m.csv")
+    before = path.read_bytes()
+    monkeypatch.setattr("pathlib.Path.write_bytes", _half_write_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        tuning.write_mobility_csv(data.iloc[::2], path)
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["m.csv"]
