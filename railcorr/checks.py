@@ -17,7 +17,7 @@ Numbers are accepted in any real numeric type (``int``, ``float``,
 :class:`fractions.Fraction`, numpy scalars such as ``np.float32`` or
 ``np.int64``, 0-d arrays) and returned as Python numbers: an integral input
 as ``int``, any other as ``float``.  So a parameter record (and its hash,
-:func:`railcorr.growth.parameter_hash`) does not depend on whether a value
+:func:`railcorr.cache.parameter_hash`) does not depend on whether a value
 came as ``np.float64(0.6)`` or ``0.6``.  ``bool`` and strings are never
 numbers.
 

@@ -30,12 +30,10 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import dataclasses
-import hashlib
-import json
+import inspect
 import os
-import tempfile
 from dataclasses import dataclass, field
-from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 import pandas as pd
@@ -44,14 +42,14 @@ from railcorr import checks
 from railcorr import passage as psg
 from railcorr import roughness as rough
 from railcorr import wear as wr
+from railcorr.cache import (RESULTS_DIR, cached_table, parameter_hash,
+                            plain, read_table)
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
            "cached_table", "cached_grow", "read_cached_grow", "energy_mean",
-           "RESULTS_DIR"]
-
-RESULTS_DIR = Path(__file__).resolve().parent.parent / "data" / "results"
-
+           "RESULTS_DIR", "runaway_step", "growth_versus_scale",
+           "wear_coefficient_for_growth"]
 
 @dataclass
 class GrowthResult:
@@ -369,97 +367,18 @@ def _result(results, track, traffic, spectrum, n_realisations, n_steps,
 # provenance and cache
 # --------------------------------------------------------------------------
 
-def _plain(obj):
-    if dataclasses.is_dataclass(obj):
-        # a field added after the first caches, at the default that
-        # reproduces the earlier model, leaves the record as it was
-        return {f.name: _plain(getattr(obj, f.name))
-                for f in dataclasses.fields(obj)
-                if not (f.metadata.get("omit_default")
-                        and getattr(obj, f.name) == f.default)}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(o) for o in obj]
-    if isinstance(obj, pd.Series):
-        return {f"{k:.6g}": float(v) for k, v in obj.items()}
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return str(obj)
-    if isinstance(obj, (np.floating, np.integer)):
-        return obj.item()
-    return obj
-
-
 def parameter_record(track, traffic, spectrum, n_realisations, n_steps,
                      years, seed, numerics, contact, wear, n_per_band,
                      lambda_min_m=0.010, lambda_max_m=0.100):
     """All physical and numerical inputs of a growth run, JSON-ready."""
-    return {"bands_m": [float(lambda_min_m), float(lambda_max_m)],"track": _plain(track), "traffic": _plain(list(traffic)),
-            "initial_spectrum_db": _plain(spectrum),
+    return {"bands_m": [float(lambda_min_m), float(lambda_max_m)],
+            "track": plain(track), "traffic": plain(list(traffic)),
+            "initial_spectrum_db": plain(spectrum),
             "n_realisations": int(n_realisations), "n_steps": int(n_steps),
             "years": float(years), "seeds": [int(seed) + i for i in
                                              range(int(n_realisations))],
-            "numerics": _plain(numerics), "contact": _plain(contact),
-            "wear": _plain(wear), "n_per_band": int(n_per_band)}
-
-
-def parameter_hash(record: dict) -> str:
-    """SHA-256 of the canonical JSON of a parameter record."""
-    text = json.dumps(record, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-def _atomic_write(path: Path, text: str):
-    """Write a text file so that it is either whole or absent."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def cached_table(name: str, record: dict, compute, directory=None):
-    """A table computed once per parameter record, cached on disk.
-
-    ``name.csv`` holds the table, ``name.json`` the record, its hash and the
-    railcorr version.  The cache is used when the stored hash equals the
-    record's and the CSV reads back whole (finite numbers, the stored
-    shape); otherwise ``compute()`` runs and both files are rewritten
-    atomically (CSV first, the sidecar last, so an interrupted write leaves
-    no valid-looking cache).
-
-    Returns
-    -------
-    table : pandas.DataFrame
-    meta : dict
-    reused : bool
-    """
-    from railcorr import __version__
-
-    directory = RESULTS_DIR if directory is None else Path(directory)
-    key = parameter_hash(record)
-    csv, side = directory / f"{name}.csv", directory / f"{name}.json"
-    try:
-        meta = json.loads(side.read_text())
-        if meta.get("hash") == key:
-            table = _exact_bands(pd.read_csv(csv, index_col=0))
-            values = table.to_numpy(dtype=float)
-            if (list(table.shape) == meta.get("shape")
-                    and np.isfinite(values).all()):
-                return table, meta, True
-    except (OSError, ValueError, KeyError, TypeError,
-            json.JSONDecodeError, pd.errors.ParserError):
-        pass
-    table = compute()
-    meta = {"name": name, "hash": key, "railcorr_version": __version__,
-            "shape": list(table.shape), "parameters": record}
-    _atomic_write(csv, table.to_csv(float_format="%.12g"))
-    _atomic_write(side, json.dumps(meta, indent=1, sort_keys=True))
-    return table, meta, False
+            "numerics": plain(numerics), "contact": plain(contact),
+            "wear": plain(wear), "n_per_band": int(n_per_band)}
 
 
 def cached_grow(name: str, track: Track, traffic, directory=None,
@@ -467,10 +386,11 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     """:func:`grow`, its spectra cached under ``data/results/``.
 
     The cache is ``name.csv`` (bands x steps, mean and spread) with a JSON
-    sidecar ``name.json`` holding every parameter, its hash and the
-    railcorr version.  A cache is used only when the hash of the requested
-    parameters equals the stored one and the CSV reads back whole;
-    otherwise the run is recomputed and both files rewritten atomically.
+    sidecar ``name.json`` holding every parameter, its hash, the railcorr
+    version and the CSV's digest, shape, index and columns.  A cache is
+    used only when the hash of the requested parameters equals the stored
+    one and the CSV is the one the sidecar describes; otherwise the run is
+    recomputed and the pair rewritten (:func:`railcorr.cache.cached_table`).
 
     Returns
     -------
@@ -480,18 +400,17 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     reused : bool
         True when the cache was valid.
     """
-    traffic = _check(traffic, kwargs.get("n_realisations", 7),
-                     kwargs.get("n_steps", 1), kwargs.get("years", 1.0))
-    numerics = kwargs.get("numerics", psg.Numerics())
+    # the run's inputs as grow() will see them (its own defaults)
+    a = inspect.signature(grow).bind(track, traffic, **kwargs)
+    a.apply_defaults()
+    a = a.arguments
+    traffic = _check(traffic, a["n_realisations"], a["n_steps"], a["years"])
     record = parameter_record(
         track, traffic,
-        kwargs.get("initial") if kwargs.get("initial") is not None
-        else rough.initial_spectrum(),
-        kwargs.get("n_realisations", 7), kwargs.get("n_steps", 1),
-        kwargs.get("years", 1.0), kwargs.get("seed", 0), numerics,
-        kwargs.get("contact", CONTACT), kwargs.get("wear", WEAR),
-        kwargs.get("n_per_band", rough.DEFAULT_N_PER_BAND),
-        kwargs.get("lambda_min_m", 0.010), kwargs.get("lambda_max_m", 0.100))
+        rough.initial_spectrum() if a["initial"] is None else a["initial"],
+        a["n_realisations"], a["n_steps"], a["years"], a["seed"],
+        a["numerics"], a["contact"], a["wear"], a["n_per_band"],
+        a["lambda_min_m"], a["lambda_max_m"])
 
     def compute():
         res = grow(track, traffic, **kwargs)
@@ -513,14 +432,6 @@ def _split(table: pd.DataFrame):
     return mean, spread
 
 
-def _exact_bands(table: pd.DataFrame) -> pd.DataFrame:
-    """Put a wavelength index read from a file back on exact band centres."""
-    if table.index.name == "wavelength_m":
-        table.index = pd.Index([rough.band_centre(w) for w in table.index],
-                               name="wavelength_m")
-    return table
-
-
 def read_cached_grow(name: str, directory=None):
     """The committed spectra of a cached growth run, without recomputing.
 
@@ -531,15 +442,125 @@ def read_cached_grow(name: str, directory=None):
     -------
     (pandas.DataFrame, pandas.DataFrame, dict) or None
         Mean and spread (bands x steps) and the sidecar; ``None`` when the
-        cache is absent or unreadable.
+        cache is absent.
+
+    Raises
+    ------
+    railcorr.cache.CacheError
+        When the cache does not prove its contents (an edited, reordered
+        or truncated CSV, a half-written pair): never a wrong number.
     """
-    directory = RESULTS_DIR if directory is None else Path(directory)
-    try:
-        meta = json.loads((directory / f"{name}.json").read_text())
-        table = pd.read_csv(directory / f"{name}.csv", index_col=0)
-    except (OSError, ValueError, json.JSONDecodeError, pd.errors.ParserError):
+    got = read_table(name, directory)
+    if got is None:
         return None
-    if list(table.shape) != meta.get("shape"):
-        return None
-    mean, spread = _split(_exact_bands(table))
+    table, meta = got
+    mean, spread = _split(table)
     return mean, spread, meta
+
+
+# --------------------------------------------------------------------------
+# analysis of a run: the runaway detector and the Cw calibration
+# --------------------------------------------------------------------------
+
+def runaway_step(spectra: pd.DataFrame, threshold_db: float = 1.0):
+    """The first step in which every band rises by more than ``threshold_db``.
+
+    Corrugation growth raises some bands; a step that lifts all of them at
+    once, the long waves the traffic does not wear included, is a runaway
+    of the scheme (the profile has left the range where the one-passage
+    wear times the passages of the step is meaningful), not growth.
+
+    Parameters
+    ----------
+    spectra : pandas.DataFrame, dB
+        Bands x steps (step 0 the initial).
+    threshold_db : float, dB
+
+    Returns
+    -------
+    int or None
+        The step (column position), or None when there is none.
+    """
+    rise = spectra.diff(axis=1).iloc[:, 1:]
+    bad = np.flatnonzero((rise > threshold_db).all(axis=0).to_numpy())
+    return int(bad[0]) + 1 if bad.size else None
+
+
+def _band_powers(result, scales: Sequence[float], lambda_min_m=0.010,
+                 lambda_max_m=0.100) -> np.ndarray:
+    """Band mean squares of r0 - k * wear (first step), (real, k, band)."""
+    out = []
+    for profs, wears in zip(result.profiles, result.wear):
+        r0, w = profs[0], wears[0]
+        out.append([10 ** (rough.band_levels(
+            rough.Profile(x=r0.x, r=r0.r - k * w.r), lambda_min_m=lambda_min_m,
+            lambda_max_m=lambda_max_m).to_numpy() / 10) for k in scales])
+    return np.asarray(out)
+
+
+def growth_versus_scale(result: GrowthResult, scales: Sequence[float]
+                        ) -> pd.DataFrame:
+    """Growth of each band after the first step with the wear scaled by k, dB.
+
+    Scaling the wear of a step by ``k`` is scaling the wear coefficient Cw
+    (the wear depth of one passage is proportional to Cw, and the dynamics
+    of the passage do not depend on it), so for a run of one step this is
+    the growth the scheme gives with ``k * Cw`` -- exactly, not a
+    linearisation.  Each realisation's band mean square of ``r0 - k dr`` is
+    computed and the energy mean over the realisations taken, as
+    :func:`grow` does.
+
+    Parameters
+    ----------
+    result : GrowthResult
+    scales : sequence of float
+        Factors on the wear coefficient.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: the scales; columns: band centre (m); growth in dB.
+    """
+    p = _band_powers(result, list(scales)).mean(axis=0)        # (k, band)
+    p0 = _band_powers(result, [0.0]).mean(axis=0)[0]
+    bands = result.spectra.index
+    return pd.DataFrame(10 * np.log10(p / p0), index=pd.Index(
+        list(scales), name="Cw scale"), columns=bands)
+
+
+def wear_coefficient_for_growth(result: GrowthResult, band_m: float,
+                                target_db: float, coefficient: float) -> dict:
+    """The wear coefficient that gives ``target_db`` in one band, one step.
+
+    The energy-mean band mean square after the step is exactly quadratic in
+    the scale ``k`` of Cw, ``P(k) = P0 - 2 k B + k^2 C`` (``B``: correlation
+    of roughness and wear in the band, ``C``: the wear's own band power), so
+    the growth in dB, ``10 log10(P(k)/P0)``, is not linear in Cw.  The
+    smallest positive root of ``P(k) = P0 10^(target/10)`` is returned.
+
+    Parameters
+    ----------
+    result : GrowthResult
+        A run of one step (for more steps the intermediate profiles depend
+        on Cw and this is only the first-step estimate).
+    band_m : float, m
+        A band centre of ``result.spectra``.
+    target_db : float, dB
+    coefficient : float, kg/(N m)
+        The Cw the run used.
+
+    Returns
+    -------
+    dict
+        ``scale``, ``coefficient`` (kg/(N m)), and the band's ``P0``,
+        ``B``, ``C`` (um^2).
+    """
+    j = int(np.argmin(np.abs(np.asarray(result.spectra.index) - band_m)))
+    p = _band_powers(result, [0.0, 1.0, 2.0]).mean(axis=0)[:, j]
+    p0, c = p[0], 0.5 * (p[2] - 2 * p[1] + p[0])
+    b = 0.5 * (p0 + c - p[1])
+    roots = np.roots([c, -2 * b, p0 * (1 - 10 ** (target_db / 10))])
+    roots = np.sort(roots[np.isreal(roots)].real)
+    k = roots[roots > 0][0] if np.any(roots > 0) else np.nan
+    return {"scale": float(k), "coefficient": float(k * coefficient),
+            "P0": float(p0), "B": float(b), "C": float(c)}

@@ -1504,11 +1504,9 @@ def fixed_load_check(track: Track, wheelset: Wheelset, speed_kmh: float,
     return td, complex(ours.iloc[0, int(position)])
 
 
-#: The paper's four cases of Fig. 4(a): label, wheelset, speed (km/h).
-PAPER_CASES = (("passenger 130", params.ICM3_PASSENGER, 130.0),
-               ("passenger 80", params.ICM3_PASSENGER, 80.0),
-               ("freight 80", params.LOCO1700_FREIGHT, 80.0),
-               ("freight 130", params.LOCO1700_FREIGHT, 130.0))
+#: The paper's four cases of Fig. 4(a), :data:`railcorr.passage.PAPER_CASES`
+#: (the one definition; :class:`railcorr.passage.Case` objects).
+PAPER_CASES = psg.PAPER_CASES
 
 #: Name of the stored full-fidelity comparison (``data/results/``).
 COMPARISON_NAME = "06_linear_vs_time_domain"
@@ -1533,13 +1531,13 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
     predictions on the same profiles: the frozen positions (the default
     model) and the harmonic balance with ``harmonics`` sidebands.  With a
     ``name`` the time-domain part is cached under ``data/results/`` by
-    :func:`railcorr.growth.cached_table` (parameters and hash in the JSON
+    :func:`railcorr.cache.cached_table` (parameters and hash in the JSON
     sidecar); the linear part is always recomputed.
 
     Parameters
     ----------
     track : railcorr.params.Track
-    cases : sequence of (label, Wheelset, speed_kmh)
+    cases : sequence of railcorr.passage.Case or (label, Wheelset, speed_kmh)
         Default :data:`PAPER_CASES`.
     seeds, level_offset_db, contact, wear, numerics, n_positions
         As :func:`time_domain_transfer`.
@@ -1549,7 +1547,9 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
         Cache name.
     compute : bool
         With a name: ``False`` returns ``None`` instead of computing when
-        no valid cache exists.
+        no cache of these parameters exists, and raises
+        :class:`railcorr.cache.CacheError` when the cache does not prove
+        its contents.
 
     Returns
     -------
@@ -1562,9 +1562,11 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
         ``near_peak`` (the band's transfer within 10 dB of the case's
         largest).
     """
-    from railcorr import growth as gr
+    from railcorr import cache
 
-    cases = [(str(label), ws, float(v)) for label, ws, v in cases]
+    cases = [(str(c.label), c.wheelset, float(c.speed_kmh))
+             if isinstance(c, psg.Case) else (str(c[0]), c[1], float(c[2]))
+             for c in cases]
     seeds = [int(s) for s in seeds]
     spec = rough.initial_spectrum() + float(level_offset_db)
     bl = dict(lambda_min_m=0.010, lambda_max_m=0.100)
@@ -1581,21 +1583,22 @@ def compare_time_domain(track: Track, cases=PAPER_CASES, *,
     if name is None:
         table = run()
     else:
-        record = {"track": gr._plain(track), "cases": [
-            {"label": lab, "wheelset": gr._plain(ws), "speed_kmh": v}
+        record = {"track": cache.plain(track), "cases": [
+            {"label": lab, "wheelset": cache.plain(ws), "speed_kmh": v}
             for lab, ws, v in cases], "seeds": seeds,
             "level_offset_db": float(level_offset_db),
-            "numerics": gr._plain(numerics), "contact": gr._plain(contact),
-            "wear": gr._plain(wear), "n_per_band": rough.DEFAULT_N_PER_BAND}
+            "numerics": cache.plain(numerics),
+            "contact": cache.plain(contact), "wear": cache.plain(wear),
+            "n_per_band": rough.DEFAULT_N_PER_BAND}
         if not compute:
-            def refuse():
-                raise LookupError(name)
-            try:
-                table, _, _ = gr.cached_table(name, record, refuse, directory)
-            except LookupError:
+            # read only: absent or of other parameters -> None; a pair
+            # that does not prove its contents -> CacheError
+            got = cache.read_table(name, directory)
+            if got is None or got[1]["hash"] != cache.parameter_hash(record):
                 return None
+            table = got[0]
         else:
-            table, _, _ = gr.cached_table(name, record, run, directory)
+            table, _, _ = cache.cached_table(name, record, run, directory)
     x0, x1 = psg.evaluation_window(track, numerics)
     x = x0 + numerics.wear_dx * np.arange(
         int(round((x1 - x0) / numerics.wear_dx)))
@@ -1629,7 +1632,8 @@ def read_comparison(directory=None) -> pd.DataFrame | None:
 
     :func:`compare_time_domain` on :data:`railcorr.params.SILENT_TRACK`
     with :data:`FULL_COMPARISON`, reading the cache only (``None`` when it
-    is absent or its parameters differ).
+    is absent or its parameters differ; :class:`railcorr.cache.CacheError`
+    when it does not prove its contents).
     """
     return compare_time_domain(params.SILENT_TRACK, PAPER_CASES,
                                name=COMPARISON_NAME, compute=False,

@@ -20,7 +20,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, example, given, settings
 from hypothesis import strategies as st
 
-from railcorr import checks, dashboard, growth, linear, params, passage
+from railcorr import cache, checks, dashboard, growth, linear, params, passage
 from railcorr import roughness as rough
 from railcorr import track as trk
 from railcorr import tuning
@@ -106,10 +106,10 @@ def test_numpy_scalars_are_numbers_stored_as_python_numbers(cls_f):
         assert type(got) in (int, float)
         assert got == pytest.approx(float(default), rel=1e-6)
     # the parameter record (and its hash) does not see the input type
-    a = growth._plain(cls(**{f.name: np.float64(default)}))
-    b = growth._plain(cls(**{f.name: float(default)}))
+    a = cache.plain(cls(**{f.name: np.float64(default)}))
+    b = cache.plain(cls(**{f.name: float(default)}))
     assert a == b
-    assert growth.parameter_hash({"x": a}) == growth.parameter_hash({"x": b})
+    assert cache.parameter_hash({"x": a}) == cache.parameter_hash({"x": b})
 
 
 NUMERICS_FIELDS = ["dt", "run_in_bays", "taper_bays", "run_out",

@@ -125,7 +125,7 @@ def test_checker_catches_references_outside_the_repository():
 
 
 def test_checker_accepts_files_urls_modules_and_units():
-    text = ("docs/model.md §3, data/paper_targets.csv, model.md, "
+    text = ("docs/model.md §3, railcorr/tables/paper_targets.csv, model.md, "
             "README.md, railcorr/track.py, railcorr.params and "
             "railcorr.roughness.patch_filter, https://github.com/a/b/x.md, "
             "speeds in m/s, stiffness in N/m, kg/(N m), 1/3-octave bands, "
