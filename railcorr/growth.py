@@ -34,6 +34,7 @@ import hashlib
 import json
 import os
 import tempfile
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -44,10 +45,13 @@ from railcorr import passage as psg
 from railcorr import roughness as rough
 from railcorr import wear as wr
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
+from railcorr.validity import (DIAGNOSTIC_KEYS, VALIDITY, RailcorrWarning,
+                               Validity, check_levels, step_verdict)
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
-           "cached_table", "cached_grow", "read_cached_grow", "energy_mean",
-           "RESULTS_DIR"]
+           "cached_table", "cached_grow", "read_cached_grow",
+           "read_cached_steps", "energy_mean", "step_table", "SCHEMES",
+           "MAX_STEP_DB", "RESULTS_DIR"]
 
 RESULTS_DIR = Path(__file__).resolve().parent.parent / "data" / "results"
 
@@ -83,6 +87,16 @@ class GrowthResult:
         the traffic classes) -- a large roughness shows here first.
     record : dict
         The parameters (see :func:`parameter_record`).
+    validity : dict
+        ``valid`` (False when the run stopped on leaving the range of
+        validity, :mod:`railcorr.validity`), ``left_at_years`` and
+        ``left_at_step`` (the rail the model could not take further: the
+        last one in the result) and ``broken`` (diagnostic -> largest
+        count of that step).
+    steps : pandas.DataFrame
+        One row per step (:func:`step_table`): time, passages, whether it
+        is a reported step, the largest change of the mean spectrum in dB
+        and the largest diagnostic counts over the realisations.
     """
 
     spectra: pd.DataFrame
@@ -94,6 +108,16 @@ class GrowthResult:
     wear: list
     diagnostics: list = field(default_factory=list)
     record: dict = field(default_factory=dict)
+    validity: dict = field(default_factory=dict)
+    steps: pd.DataFrame | None = None
+
+    def reported(self) -> pd.DataFrame:
+        """The mean spectra at the reported steps, columns = years."""
+        if self.steps is None:
+            return self.spectra.set_axis(self.years.to_numpy(), axis=1)
+        keep = self.steps["reported"].to_numpy()
+        return self.spectra.loc[:, keep].set_axis(
+            self.years[keep].to_numpy(), axis=1)
 
     def growth_per_year(self) -> pd.Series:
         """Mean growth of each band over the run, dB per year."""
@@ -116,8 +140,8 @@ def _check(traffic, n_realisations, n_steps, years):
     return traffic
 
 
-def _one_realisation(args):
-    """Grow one realisation through all steps (runs in a worker).
+class _Setup:
+    """One realisation's rail and windows (the scheme's bookkeeping).
 
     The wear is computed over the evaluated bays plus one bay at each end;
     in those two extra bays it is faded to zero (raised cosine) before the
@@ -126,64 +150,113 @@ def _one_realisation(args):
     The spectra are analysed over the evaluated bays, where the full wear
     is applied.
     """
+
+    def __init__(self, track, spectrum, seed, numerics, n_per_band):
+        prof = rough.synthesize(spectrum, length_m=track.length, seed=seed,
+                                n_per_band=n_per_band)
+        dx = prof.dx
+        if abs(numerics.wear_dx - dx) > 1e-9 * dx:
+            raise ValueError("Numerics.wear_dx must equal the profile spacing "
+                             f"({dx:g} m) for the growth scheme")
+        x0, x1 = psg.evaluation_window(track, numerics)
+        self.wide = dataclasses.replace(
+            numerics, evaluated_bays=numerics.evaluated_bays + 2)
+        w0x, w1x = psg.evaluation_window(track, self.wide)
+        self.x, self.dx = prof.x, dx
+        self.i0 = int(round((x0 - prof.x[0]) / dx))       # analysed window
+        self.n = int(round((x1 - x0) / dx))
+        self.j0 = int(round((w0x - prof.x[0]) / dx))      # worn window
+        self.m = m = int(round((w1x - w0x) / dx))
+        self.edge = edge = self.i0 - self.j0
+        if edge <= 0 or self.j0 + m < self.i0 + self.n:
+            raise ValueError("the worn window must contain the evaluated bays")
+        fade = np.ones(m)
+        ramp = 0.5 - 0.5 * np.cos(np.pi * np.arange(edge) / edge)
+        fade[:edge] = ramp
+        fade[m - edge:] = ramp[::-1]
+        self.fade = fade
+        self.r = np.array(prof.r, dtype=float)
+
+    def window(self, r=None):
+        """The analysed window of the rail (a copy)."""
+        r = self.r if r is None else r
+        return rough.Profile(x=self.x[self.i0:self.i0 + self.n].copy(),
+                             r=r[self.i0:self.i0 + self.n].copy())
+
+    def levels(self, lam_min, lam_max, r=None):
+        return rough.band_levels(self.window(r), lambda_min_m=lam_min,
+                                 lambda_max_m=lam_max)
+
+    def worn(self, depth):
+        """The rail after lowering the worn window by ``depth`` (faded)."""
+        r = self.r.copy()
+        r[self.j0:self.j0 + self.m] -= depth * self.fade
+        return r
+
+    def wear_window(self, depth):
+        return rough.Profile(x=self.x[self.i0:self.i0 + self.n].copy(),
+                             r=depth[self.edge:self.edge + self.n].copy())
+
+
+def _class_depth(args):
+    """One traffic class's depth over a step and its diagnostics (worker).
+
+    ``passages_per_year * per_step * wear_depth`` of one driven passage over
+    the current rail ``r``, on the worn window (``m`` samples).
+    """
+    track, t, x, r, per_step, wide, contact, wear, m = args
+    res = psg.simulate(track, t.wheelset, rough.Profile(x=x, r=r),
+                       speed_kmh=t.speed_kmh, contact=contact, wear=wear,
+                       numerics=wide)
+    diag = {k: int(v) for k, v in res.diagnostics.items()
+            if k.endswith(("_steps", "_table", "_reversals"))}
+    diag["passage_steps"] = int(res.diagnostics["steps"])
+    return t.passages_per_year * per_step * res.wear_depth[:m], diag
+
+
+def _sum_classes(parts, m):
+    """The step's depth (classes summed in traffic order) and diagnostics."""
+    depth = np.zeros(m)
+    step_diag = {}
+    for d, diag in parts:
+        depth += d
+        for k_, v_ in diag.items():
+            step_diag[k_] = step_diag.get(k_, 0) + v_
+    return depth, step_diag
+
+
+def _resist(depth, setup, wear):
+    """The wear resistance of the rail where it is worn (white etching)."""
+    if wear.peak_resistance_ratio != 1.0:
+        # from the profile this step started from (wear is linear in Cw)
+        depth = depth * wr.resistance_factor(setup.r, setup.dx, wear)[
+            setup.j0:setup.j0 + setup.m]
+    return depth
+
+
+def _one_realisation(args):
+    """Grow one realisation through all fixed steps (runs in a worker).
+
+    The realisation-parallel form of the profiles scheme, used by
+    :mod:`railcorr.sweep`; :func:`grow` runs the same arithmetic
+    step-synchronously.
+    """
     (track, traffic, spectrum, seed, n_steps, years, numerics, contact,
      wear, n_per_band, lam_min, lam_max) = args
-    prof = rough.synthesize(spectrum, length_m=track.length, seed=seed,
-                            n_per_band=n_per_band)
-    dx = prof.dx
-    if abs(numerics.wear_dx - dx) > 1e-9 * dx:
-        raise ValueError("Numerics.wear_dx must equal the profile spacing "
-                         f"({dx:g} m) for the growth scheme")
-    x0, x1 = psg.evaluation_window(track, numerics)
-    wide = dataclasses.replace(numerics,
-                               evaluated_bays=numerics.evaluated_bays + 2)
-    w0x, w1x = psg.evaluation_window(track, wide)
-    i0 = int(round((x0 - prof.x[0]) / dx))          # analysed window
-    n = int(round((x1 - x0) / dx))
-    j0 = int(round((w0x - prof.x[0]) / dx))         # worn window
-    m = int(round((w1x - w0x) / dx))
-    edge = i0 - j0
-    if edge <= 0 or j0 + m < i0 + n:
-        raise ValueError("the worn window must contain the evaluated bays")
-    fade = np.ones(m)
-    ramp = 0.5 - 0.5 * np.cos(np.pi * np.arange(edge) / edge)
-    fade[:edge] = ramp
-    fade[m - edge:] = ramp[::-1]
-    r = np.array(prof.r, dtype=float)
-    levels, profiles, wears, diags = [], [], [], []
-
-    def window():
-        return rough.Profile(x=prof.x[i0:i0 + n].copy(), r=r[i0:i0 + n].copy())
-
-    w0 = window()
-    levels.append(rough.band_levels(w0, lambda_min_m=lam_min,
-                                    lambda_max_m=lam_max))
-    profiles.append(w0)
+    s = _Setup(track, spectrum, seed, numerics, n_per_band)
+    levels = [s.levels(lam_min, lam_max)]
+    profiles, wears, diags = [s.window()], [], []
     per_step = years / n_steps
     for _ in range(n_steps):
-        current = rough.Profile(x=prof.x, r=r.copy())
-        depth = np.zeros(m)
-        step_diag = {}
-        for t in traffic:
-            res = psg.simulate(track, t.wheelset, current,
-                               speed_kmh=t.speed_kmh, contact=contact,
-                               wear=wear, numerics=wide)
-            depth += t.passages_per_year * per_step * res.wear_depth[:m]
-            for k_, v_ in res.diagnostics.items():
-                if k_.endswith(("_steps", "_table", "_reversals")):
-                    step_diag[k_] = step_diag.get(k_, 0) + int(v_)
-        if wear.peak_resistance_ratio != 1.0:
-            # the wear resistance of the rail where it is worn, from the
-            # profile this step started from (wear is linear in Cw)
-            depth *= wr.resistance_factor(r, dx, wear)[j0:j0 + m]
-        r[j0:j0 + m] -= depth * fade
-        wears.append(rough.Profile(x=prof.x[i0:i0 + n].copy(),
-                                   r=depth[edge:edge + n].copy()))
+        parts = [_class_depth((track, t, s.x, s.r.copy(), per_step, s.wide,
+                               contact, wear, s.m)) for t in traffic]
+        depth, step_diag = _sum_classes(parts, s.m)
+        depth = _resist(depth, s, wear)
+        s.r[s.j0:s.j0 + s.m] -= depth * s.fade
+        wears.append(s.wear_window(depth))
         diags.append(step_diag)
-        w = window()
-        profiles.append(w)
-        levels.append(rough.band_levels(w, lambda_min_m=lam_min,
-                                        lambda_max_m=lam_max))
+        profiles.append(s.window())
+        levels.append(s.levels(lam_min, lam_max))
     return (pd.concat(levels, axis=1, keys=range(n_steps + 1)), profiles,
             wears, diags)
 
@@ -200,14 +273,30 @@ class _Serial(cf.Executor):
         return fut
 
 
+SCHEMES = ("profiles", "resynthesis")
+#: Default bound on the change of any band of the mean spectrum in one
+#: adaptive Euler step, dB (see :func:`grow`).
+MAX_STEP_DB = 1.0
+
+
 def grow(track: Track, traffic, initial: pd.Series | None = None,
          n_realisations: int = 7, n_steps: int = 1, years: float = 1.0,
          seed: int = 0, executor="process", progress: bool = True,
          numerics: psg.Numerics = psg.Numerics(), contact: Contact = CONTACT,
          wear: Wear = WEAR, n_per_band: int = rough.DEFAULT_N_PER_BAND,
-         lambda_min_m: float = 0.010, lambda_max_m: float = 0.100
+         lambda_min_m: float = 0.010, lambda_max_m: float = 0.100,
+         scheme: str = "profiles", adaptive: bool = False,
+         max_step_db: float = MAX_STEP_DB,
+         validity: Validity = VALIDITY, keep_profiles: bool = True
          ) -> GrowthResult:
     """Grow the roughness under a traffic, the paper's scheme.
+
+    The growth is step-synchronous: every realisation finishes a step (the
+    passages of every traffic class over its current rail) before the next
+    step starts, so that a step can depend on all realisations (the
+    re-synthesis scheme's averaged spectrum, the adaptive step's bound).
+    Each realisation's arithmetic is that of the realisation-parallel
+    scheme, so the results do not depend on the executor.
 
     Parameters
     ----------
@@ -221,28 +310,222 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
         Random-phase profiles (the paper: 7); realisation ``i`` uses the
         seed ``seed + i``.
     n_steps : int
-        Growth steps over ``years`` (1: the wear of one passage times the
-        whole traffic; more: intermediate profiles).
+        Reported steps over ``years``, of equal length.  Without
+        ``adaptive`` each is one explicit (Euler) update: the wear of one
+        passage per class times the step's passages (1: the paper's first
+        approach; more: its intermediate profiles).
     years : float, year
     executor : {"process", "serial"} or concurrent.futures.Executor
-        Where the realisations run; "process" is a process pool over the
+        Where the passages run; "process" is a process pool over the
         machine's cores.
     progress : bool
-        Show a progress bar over the realisations.
+        Show a progress bar over the years.
+    scheme : {"profiles", "resynthesis"}
+        "profiles" (default, the paper's Sect. 8): each realisation keeps
+        its worn profile from step to step.  "resynthesis" (the paper's
+        Sect. 7, "repeating steps 1-5 with the new roughness spectrum"):
+        before every step after the first, each realisation is a new
+        random-phase profile (seed ``SeedSequence([seed + i, step])``)
+        synthesised from the spectrum reached; the synthesis input is the
+        previous input plus the step's growth of the mean spectrum, so the
+        synthesis round trip does not accumulate.
+    adaptive : bool
+        Split every reported step into Euler updates chosen from
+        ``max_step_db`` (default False: one update per reported step, as
+        the fixed scheme always did).
+    max_step_db : float, dB
+        With ``adaptive``: the largest change of any band of the
+        realisations' mean spectrum in one Euler update.  A trial update
+        over the rest of the reported step (at most twice the previous
+        update) is halved until its change is within the bound; the trial
+        costs no passage, since one update's wear is the wear of one
+        passage over the current rail scaled by the passages.  Default
+        :data:`MAX_STEP_DB`.
+    validity : railcorr.validity.Validity
+        The range of validity.  A step whose passages leave it is not
+        applied: the run stops at the rail it started from, with a
+        :class:`railcorr.validity.RailcorrWarning`, and
+        ``GrowthResult.validity`` says when and why.
+    keep_profiles : bool
+        Keep every step's profiles and wear (default); False keeps the
+        initial and the last only (long adaptive runs).
 
     Returns
     -------
     GrowthResult
     """
     traffic = _check(traffic, n_realisations, n_steps, years)
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme = {scheme!r} must be one of {SCHEMES}")
+    if not isinstance(adaptive, (bool, np.bool_)):
+        raise TypeError(f"adaptive = {adaptive!r} must be True or False")
+    if not (isinstance(max_step_db, (int, float)) and np.isfinite(max_step_db)
+            and max_step_db > 0):
+        raise ValueError(f"max_step_db = {max_step_db!r} must be a finite "
+                         "number > 0 (dB)")
+    if not isinstance(validity, Validity):
+        raise TypeError("validity must be a railcorr.validity.Validity, got "
+                        f"{type(validity).__name__}")
     spectrum = rough.initial_spectrum() if initial is None else initial
-    jobs = _jobs(track, traffic, spectrum, n_realisations, n_steps, years,
-                 seed, numerics, contact, wear, n_per_band, lambda_min_m,
-                 lambda_max_m)
-    results = run_jobs(jobs, executor, progress, [track], numerics)
-    return _result(results, track, traffic, spectrum, n_realisations,
-                   n_steps, years, seed, numerics, contact, wear, n_per_band,
-                   lambda_min_m, lambda_max_m)
+    record = parameter_record(track, traffic, spectrum, n_realisations,
+                              n_steps, years, seed, numerics, contact, wear,
+                              n_per_band, lambda_min_m, lambda_max_m,
+                              scheme=scheme, adaptive=adaptive,
+                              max_step_db=max_step_db, validity=validity)
+    pool = _Pool(executor, [track], numerics)
+    try:
+        return _grow_sync(pool, track, traffic, spectrum, int(n_realisations),
+                          int(n_steps), float(years), int(seed), numerics,
+                          contact, wear, n_per_band, lambda_min_m,
+                          lambda_max_m, scheme, bool(adaptive),
+                          float(max_step_db), validity, keep_profiles,
+                          progress, record)
+    finally:
+        pool.close()
+
+
+class _Pool:
+    """The executor of :func:`grow` for the whole run (made once)."""
+
+    def __init__(self, executor, tracks, numerics):
+        self.own = None
+        if executor == "process":
+            # a forked worker inherits the parent's cached track modes
+            for trk_ in tracks:
+                psg.complex_modes(trk_, numerics.f_max_hz
+                                  if numerics.f_max_hz is not None else np.inf)
+            self.own = executor = cf.ProcessPoolExecutor(
+                max_workers=os.cpu_count() or 1)
+        elif executor in (None, "serial"):
+            executor = _Serial()
+        self.executor = executor
+
+    def map(self, fn, jobs):
+        futures = [self.executor.submit(fn, job) for job in jobs]
+        return [f.result() for f in futures]     # in job order
+
+    def close(self):
+        if self.own is not None:
+            self.own.shutdown()
+
+
+def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
+               numerics, contact, wear, n_per_band, lam_min, lam_max, scheme,
+               adaptive, max_step_db, validity, keep_profiles, progress,
+               record):
+    """The step-synchronous growth loop behind :func:`grow`."""
+    setups = [_Setup(track, spectrum, seed + i, numerics, n_per_band)
+              for i in range(n_real)]
+    levels = [[s.levels(lam_min, lam_max)] for s in setups]
+    profiles = [[s.window()] for s in setups]
+    wears = [[] for _ in setups]
+    diags = [[] for _ in setups]
+    times, reported, changes = [0.0], [True], [0.0]
+    synth_input = spectrum.copy()
+    report = np.linspace(0.0, years, n_steps + 1)
+    verdict = {"valid": True, "left_at_years": None, "left_at_step": None,
+               "broken": {}}
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=years, desc="growth", unit="yr")
+    t, k, dt_prev = 0.0, 0, None
+    try:
+        for target in report[1:]:
+            while t < target - 1e-9 * years:
+                if scheme == "resynthesis" and k > 0:
+                    for i, s in enumerate(setups):
+                        s.r = np.array(rough.synthesize(
+                            synth_input, length_m=track.length,
+                            seed=np.random.SeedSequence([seed + i, k]),
+                            n_per_band=n_per_band).r, dtype=float)
+                per_step = 1.0 if adaptive else years / n_steps
+                jobs = [(track, tr, s.x, s.r.copy(), per_step, s.wide,
+                         contact, wear, s.m) for s in setups for tr in traffic]
+                parts = pool.map(_class_depth, jobs)
+                nc = len(traffic)
+                sums = [_sum_classes(parts[i * nc:(i + 1) * nc], s.m)
+                        for i, s in enumerate(setups)]
+                broken = step_verdict([d for _, d in sums], validity)
+                if broken:
+                    verdict = {"valid": False, "left_at_years": float(t),
+                               "left_at_step": int(k), "broken": broken}
+                    counts = ", ".join(f"{key} {v}" for key, v in
+                                       broken.items())
+                    warnings.warn(RailcorrWarning(
+                        f"growth stopped at {t:.3g} years (step {k}): the "
+                        "passages over that rail leave the range of "
+                        f"validity ({counts} time steps in one realisation;"
+                        " see railcorr.validity); the result ends there"),
+                        stacklevel=3)
+                    raise _Stop
+                rates = [_resist(d, s, wear) for (d, _), s in zip(sums, setups)]
+                before = [lv[-1] for lv in levels]
+                if scheme == "resynthesis" and k > 0:
+                    before = [s.levels(lam_min, lam_max) for s in setups]
+                if adaptive:
+                    dt = target - t
+                    if dt_prev is not None:
+                        dt = min(dt, 2.0 * dt_prev)
+                    mean0 = energy_mean(np.stack(before))
+                    while True:
+                        after = [s.levels(lam_min, lam_max, s.worn(rt * dt))
+                                 for s, rt in zip(setups, rates)]
+                        change = np.abs(energy_mean(np.stack(after)) - mean0)
+                        if change.max() <= max_step_db:
+                            break
+                        dt *= 0.5
+                        if dt < 1e-9 * years:
+                            raise RuntimeError(
+                                f"growth at {t:.3g} years: no step meets "
+                                f"max_step_db = {max_step_db:g} dB")
+                    if target - (t + dt) < 1e-6 * dt:
+                        dt = target - t
+                    depths = [rt * dt for rt in rates]
+                    dt_prev = dt
+                else:
+                    dt, depths = years / n_steps, rates
+                for i, s in enumerate(setups):
+                    s.r = s.worn(depths[i])
+                    lv = s.levels(lam_min, lam_max)
+                    if keep_profiles:
+                        wears[i].append(s.wear_window(depths[i]))
+                        profiles[i].append(s.window())
+                    elif k == 0:
+                        wears[i].append(s.wear_window(depths[i]))
+                    levels[i].append(lv)
+                    diags[i].append(sums[i][1])
+                new_mean = energy_mean(np.stack([lv[-1] for lv in levels]))
+                old_mean = energy_mean(np.stack(before))
+                changes.append(float(np.max(np.abs(new_mean - old_mean))))
+                if scheme == "resynthesis":
+                    synth_input = synth_input + pd.Series(
+                        new_mean - old_mean, index=synth_input.index)
+                t = (float(target) if not adaptive
+                     or abs(target - (t + dt)) < 1e-9 * years else t + dt)
+                k += 1
+                times.append(float(t))
+                reported.append(bool(np.any(np.isclose(t, report[1:],
+                                                       rtol=0, atol=1e-9 * years))))
+                if bar is not None:
+                    bar.update(dt)
+    except _Stop:
+        pass
+    finally:
+        if bar is not None:
+            bar.close()
+    if not keep_profiles:
+        for i, s in enumerate(setups):
+            if k > 0:
+                profiles[i].append(s.window())
+    per_real = [pd.concat(lv, axis=1, keys=range(len(lv))) for lv in levels]
+    return _assemble(per_real, profiles, wears, diags, times, reported,
+                     changes, traffic, verdict, record, validity)
+
+
+class _Stop(Exception):
+    """A step left the range of validity."""
 
 
 def _jobs(track, traffic, spectrum, n_realisations, n_steps, years, seed,
@@ -301,29 +584,47 @@ def energy_mean(levels_db, axis=0):
                                  axis=axis))
 
 
-def _result(results, track, traffic, spectrum, n_realisations, n_steps,
-            years, seed, numerics, contact, wear, n_per_band, lambda_min_m,
-            lambda_max_m) -> GrowthResult:
-    """Assemble the realisations' results into a :class:`GrowthResult`."""
-    per_real = [r[0] for r in results]
+def _assemble(per_real, profiles, wears, diags, times, reported, changes,
+              traffic, verdict, record, validity) -> GrowthResult:
+    """The realisations' results as a :class:`GrowthResult`."""
     stack = np.stack([d.to_numpy() for d in per_real])       # (real, band, step)
     mean = energy_mean(stack)
+    check_levels(mean, validity, "growth spectra")
     idx = per_real[0].index
-    cols = pd.Index(range(int(n_steps) + 1), name="step")
+    cols = pd.Index(range(stack.shape[2]), name="step")
+    for d in per_real:
+        d.columns = cols
     spectra = pd.DataFrame(mean, index=idx, columns=cols)
     spread = pd.DataFrame(stack.std(axis=0, ddof=1) if len(per_real) > 1
                           else np.zeros_like(mean), index=idx, columns=cols)
     per_year = sum(t.passages_per_year for t in traffic)
-    yrs = pd.Series(np.linspace(0, years, int(n_steps) + 1), index=cols,
-                    name="years")
+    yrs = pd.Series(times, index=cols, name="years")
+    steps = step_table(yrs, per_year, reported, changes, diags)
     return GrowthResult(
         spectra=spectra, spread=spread, passages=(yrs * per_year).rename(
             "passages"), years=yrs, realisation_spectra=per_real,
-        profiles=[r[1] for r in results], wear=[r[2] for r in results],
-        diagnostics=[r[3] for r in results],
-        record=parameter_record(track, traffic, spectrum, n_realisations,
-                                n_steps, years, seed, numerics, contact,
-                                wear, n_per_band, lambda_min_m, lambda_max_m))
+        profiles=profiles, wear=wears, diagnostics=diags, record=record,
+        validity=verdict, steps=steps)
+
+
+def step_table(years, per_year, reported, changes, diags) -> pd.DataFrame:
+    """One row per step: its time, passages, change and diagnostics.
+
+    The diagnostics are the largest count over the realisations of each
+    key (step 0, the initial rail, has none).  Travels with cached results
+    (:func:`cached_grow` writes it as ``name.steps.csv``).
+    """
+    tab = pd.DataFrame({"years": np.asarray(years, dtype=float),
+                        "passages": np.asarray(years, dtype=float) * per_year,
+                        "reported": np.asarray(reported, dtype=bool),
+                        "max_change_db": np.asarray(changes, dtype=float)},
+                       index=pd.Index(range(len(years)), name="step"))
+    keys = ("passage_steps",) + DIAGNOSTIC_KEYS
+    for key in keys:
+        col = [0] + [max(int(d[k - 1].get(key, 0)) for d in diags)
+                     for k in range(1, len(years))]
+        tab[f"max_{key}"] = col
+    return tab
 
 
 # --------------------------------------------------------------------------
@@ -351,15 +652,31 @@ def _plain(obj):
 
 def parameter_record(track, traffic, spectrum, n_realisations, n_steps,
                      years, seed, numerics, contact, wear, n_per_band,
-                     lambda_min_m=0.010, lambda_max_m=0.100):
-    """All physical and numerical inputs of a growth run, JSON-ready."""
-    return {"bands_m": [float(lambda_min_m), float(lambda_max_m)],"track": _plain(track), "traffic": _plain(list(traffic)),
-            "initial_spectrum_db": _plain(spectrum),
-            "n_realisations": int(n_realisations), "n_steps": int(n_steps),
-            "years": float(years), "seeds": [int(seed) + i for i in
-                                             range(int(n_realisations))],
-            "numerics": _plain(numerics), "contact": _plain(contact),
-            "wear": _plain(wear), "n_per_band": int(n_per_band)}
+                     lambda_min_m=0.010, lambda_max_m=0.100, *,
+                     scheme="profiles", adaptive=False,
+                     max_step_db=MAX_STEP_DB, validity=VALIDITY):
+    """All physical and numerical inputs of a growth run, JSON-ready.
+
+    The arguments added after the first caches (``scheme``, ``adaptive``,
+    ``max_step_db``, ``validity``) enter the record only where they change
+    the result: ``scheme`` unless "profiles", ``max_step_db`` only with
+    ``adaptive``, ``validity`` unless the default -- so the records (and
+    hashes) of the runs cached before them are unchanged.
+    """
+    rec = {"bands_m": [float(lambda_min_m), float(lambda_max_m)],"track": _plain(track), "traffic": _plain(list(traffic)),
+           "initial_spectrum_db": _plain(spectrum),
+           "n_realisations": int(n_realisations), "n_steps": int(n_steps),
+           "years": float(years), "seeds": [int(seed) + i for i in
+                                            range(int(n_realisations))],
+           "numerics": _plain(numerics), "contact": _plain(contact),
+           "wear": _plain(wear), "n_per_band": int(n_per_band)}
+    if scheme != "profiles":
+        rec["scheme"] = str(scheme)
+    if adaptive:
+        rec["adaptive_max_step_db"] = float(max_step_db)
+    if validity != VALIDITY:
+        rec["validity"] = dataclasses.asdict(validity)
+    return rec
 
 
 def parameter_hash(record: dict) -> str:
@@ -429,9 +746,14 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
 
     The cache is ``name.csv`` (bands x steps, mean and spread) with a JSON
     sidecar ``name.json`` holding every parameter, its hash and the
-    railcorr version.  A cache is used only when the hash of the requested
-    parameters equals the stored one and the CSV reads back whole;
-    otherwise the run is recomputed and both files rewritten atomically.
+    railcorr version, and ``name.steps.csv``, the run's
+    :func:`step_table` (time of every step, passages, change, diagnostics,
+    read with :func:`read_cached_steps`), written before the sidecar.  A
+    cache is used only when the hash of the requested parameters equals
+    the stored one and the CSV reads back whole; otherwise the run is
+    recomputed and the files rewritten atomically.  A run that left the
+    range of validity is cached up to where it stopped; the sidecar's
+    ``validity`` says so.
 
     Returns
     -------
@@ -452,10 +774,20 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
         kwargs.get("years", 1.0), kwargs.get("seed", 0), numerics,
         kwargs.get("contact", CONTACT), kwargs.get("wear", WEAR),
         kwargs.get("n_per_band", rough.DEFAULT_N_PER_BAND),
-        kwargs.get("lambda_min_m", 0.010), kwargs.get("lambda_max_m", 0.100))
+        kwargs.get("lambda_min_m", 0.010), kwargs.get("lambda_max_m", 0.100),
+        scheme=kwargs.get("scheme", "profiles"),
+        adaptive=kwargs.get("adaptive", False),
+        max_step_db=kwargs.get("max_step_db", MAX_STEP_DB),
+        validity=kwargs.get("validity", VALIDITY))
+    out = Path(RESULTS_DIR if directory is None else directory)
 
     def compute():
         res = grow(track, traffic, **kwargs)
+        check_levels(res.spectra.to_numpy(), kwargs.get("validity", VALIDITY),
+                     name)
+        # the step table first: the sidecar, written last, validates all
+        _atomic_write(out / f"{name}.steps.csv",
+                      res.steps.to_csv(float_format="%.12g"))
         table = pd.concat([res.spectra.add_prefix("mean_step_"),
                            res.spread.add_prefix("spread_step_")], axis=1)
         table.index.name = "wavelength_m"
@@ -464,6 +796,21 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     table, meta, reused = cached_table(name, record, compute, directory)
     mean, spread = _split(table)
     return mean, spread, meta, reused
+
+
+def read_cached_steps(name: str, directory=None) -> pd.DataFrame | None:
+    """The step table of a cached growth run (:func:`step_table`).
+
+    ``None`` for a cache written before step tables existed (its steps are
+    then the ``n_steps`` equal steps of its record) or when absent.
+    """
+    directory = RESULTS_DIR if directory is None else Path(directory)
+    try:
+        tab = pd.read_csv(directory / f"{name}.steps.csv", index_col=0)
+    except (OSError, ValueError, pd.errors.ParserError):
+        return None
+    tab["reported"] = tab["reported"].astype(bool)
+    return tab
 
 
 def _split(table: pd.DataFrame):

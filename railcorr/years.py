@@ -1,0 +1,200 @@
+"""Years of growth at the field site, as a prediction (notebook 04).
+
+The site (paper Sect. 3) was rebuilt in 1978 and never ground; its
+roughness was measured in 1996-2000, years :data:`FIELD_FIRST_YEAR` to
+:data:`FIELD_LAST_YEAR` of its traffic.  The traffic is that of
+:mod:`railcorr.reproduce`: 200,000 passenger (130 km/h) and 30,000 freight
+(80 km/h) driven passages a year, mixed in every step.
+
+:data:`RUNS` names the cached runs of notebook 04 and
+``python -m railcorr reproduce``: the site's 22 years with adaptive steps
+(the default bound, :data:`railcorr.growth.MAX_STEP_DB`), the same with
+half the bound (the step-convergence study) and the paper's re-synthesis
+scheme.  Each stops where it leaves the range of validity
+(:mod:`railcorr.validity`).  :func:`site_table` compares a run with the
+site, :func:`convergence` two runs with different bounds.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from railcorr import growth, params, passage, paper_targets
+from railcorr import roughness as rough
+
+__all__ = ["SITE_TRAFFIC", "SITE_YEARS", "FIELD_FIRST_YEAR",
+           "FIELD_LAST_YEAR", "RUNS", "run_kwargs", "run", "cached",
+           "valid_years", "site_table", "convergence", "scheme_comparison"]
+
+#: Mixed traffic of the site: every class passes in every step.
+SITE_TRAFFIC = (params.PASSENGER_TRAFFIC, params.FREIGHT_TRAFFIC)
+#: Years from the rebuild (1978) to the last measurement (2000), Sect. 3.
+SITE_YEARS = 22
+#: The measurements of 1996-2000 are years 18-22 of the traffic.
+FIELD_FIRST_YEAR, FIELD_LAST_YEAR = 18, 22
+
+#: name -> the arguments of :func:`railcorr.growth.grow` beyond
+#: :func:`run_kwargs` (full fidelity; quick mode shrinks all alike).
+RUNS = {
+    "04_site_22yr": {},
+    "04_site_22yr_half_step": {"max_step_db": growth.MAX_STEP_DB / 2},
+    "04_site_resynthesis_8yr": {"scheme": "resynthesis", "n_steps": 8,
+                                "years": 8.0},
+}
+
+
+def run_kwargs(quick: bool = False) -> dict:
+    """The common arguments of the runs: fidelity, years, adaptive steps.
+
+    Full fidelity is ``Numerics``' default, 7 realisations x 20 bays, over
+    the site's 22 years reported every year; quick mode is 2 x 6 bays over
+    half a year, the same code.
+    """
+    if quick:
+        return dict(n_realisations=2, numerics=passage.Numerics(
+            evaluated_bays=6), n_steps=1, years=0.5, adaptive=True, seed=0)
+    return dict(n_realisations=7, numerics=passage.Numerics(),
+                n_steps=SITE_YEARS, years=float(SITE_YEARS), adaptive=True,
+                seed=0)
+
+
+def run(name: str, quick: bool = False, directory=None, executor="process",
+        progress: bool = False):
+    """One of :data:`RUNS` through :func:`railcorr.growth.cached_grow`.
+
+    Returns
+    -------
+    mean, spread : pandas.DataFrame
+        Bands x steps.
+    steps : pandas.DataFrame
+        The step table (time of every step, diagnostics).
+    meta : dict
+        The sidecar.
+    """
+    kw = {**run_kwargs(quick), **RUNS[name]}
+    mean, spread, meta, _ = growth.cached_grow(
+        name + ("_quick" if quick else ""), params.SILENT_TRACK,
+        list(SITE_TRAFFIC), directory=directory, executor=executor,
+        progress=progress, keep_profiles=False, **kw)
+    steps = growth.read_cached_steps(name + ("_quick" if quick else ""),
+                                     directory)
+    return mean, spread, steps, meta
+
+
+def cached(name: str, directory=None):
+    """A committed run without recomputing: (mean, spread, steps, meta).
+
+    ``None`` when absent (a quick notebook shows it beside its live case).
+    """
+    got = growth.read_cached_grow(name, directory)
+    if got is None:
+        return None
+    steps = growth.read_cached_steps(name, directory)
+    return got[0], got[1], steps, got[2]
+
+
+def reported(mean: pd.DataFrame, steps: pd.DataFrame) -> pd.DataFrame:
+    """The mean spectra at the reported steps, columns = years."""
+    keep = steps["reported"].to_numpy()
+    return mean.loc[:, keep].set_axis(steps["years"][keep].to_numpy(), axis=1)
+
+
+def valid_years(steps: pd.DataFrame, years_requested: float) -> dict:
+    """End of validity of a run from its step table.
+
+    Returns
+    -------
+    dict
+        ``last_year``: the last time reached (years); ``complete``: whether
+        the run reached ``years_requested``; ``outside_from``: the time
+        from which the model is outside its range of validity (the last
+        rail reached), or None.
+    """
+    last = float(steps["years"].iloc[-1])
+    complete = bool(np.isclose(last, years_requested))
+    return {"last_year": last, "complete": complete,
+            "outside_from": None if complete else last}
+
+
+def _band(index, mm):
+    return index[np.argmin(np.abs(np.asarray(rough.nominal_mm(index)) - mm))]
+
+
+def site_table(mean: pd.DataFrame, steps: pd.DataFrame,
+               years_requested: float = SITE_YEARS) -> pd.DataFrame:
+    """Model against site, one row per quantity (paper Sect. 3).
+
+    The model is read at the field's years where the run reached them;
+    where it stopped earlier (left the range of validity), at its last
+    valid reported year, and the row says so.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: quantity; columns ``model``, ``site``, ``model read at``.
+    """
+    t = paper_targets()["value"]
+    rep = reported(mean, steps)
+    v = valid_years(steps, years_requested)
+    yrs = rep.columns.to_numpy()
+    last = float(yrs[-1])
+    note_out = ("" if v["complete"] else
+                f"; outside validity from year {v['outside_from']:.3g}")
+    b40 = _band(mean.index, t["field_dominant_wavelength_mm"])
+    b315 = _band(mean.index, 0.5 * (t["sample_wavelength_lo_mm"]
+                                    + t["sample_wavelength_hi_mm"]))
+    at = FIELD_LAST_YEAR if last >= FIELD_LAST_YEAR else last
+    level = rep[at]
+    dominant = float(rough.nominal_mm([level.idxmax()])[0])
+    ptp = float(rough.peak_to_peak_from_band(level[b315]) * 1e6)
+    y0 = FIELD_FIRST_YEAR if last >= FIELD_LAST_YEAR else max(
+        float(yrs[yrs <= last - 1][-1]) if np.any(yrs <= last - 1) else 0.0,
+        0.0)
+    rate = (rep[at] - rep[y0]) / (at - y0) if at > y0 else rep[at] * np.nan
+    above = np.asarray(rough.nominal_mm(mean.index)) > \
+        t["field_growth_min_wavelength_mm"]
+    grows = bool(np.all(rate[above] > 0))
+    read = f"year {at:.3g}" + note_out
+    read_rate = f"years {y0:.3g}-{at:.3g}" + note_out
+    rows = [
+        ("dominant band, mm", dominant, t["field_dominant_wavelength_mm"],
+         read),
+        (f"peak to peak at {rough.nominal_mm([b315])[0]:g} mm (as a sine), um",
+         ptp, t["sample_ptp_um"], read),
+        (f"growth at {rough.nominal_mm([b40])[0]:g} mm, dB/year",
+         float(rate[b40]), t["field_annual_growth_db"], read_rate),
+        (f"growth in every band above {t['field_growth_min_wavelength_mm']:g}"
+         " mm", "yes" if grows else "no", "yes", read_rate),
+    ]
+    return pd.DataFrame(rows, columns=["quantity", "model", "site",
+                                       "model read at"]).set_index("quantity")
+
+
+def convergence(mean_a, steps_a, mean_b, steps_b) -> pd.DataFrame:
+    """Band-level differences of two runs at their common reported years.
+
+    Up to the earlier end of the two runs (both stop where they leave the
+    range of validity).  Returns bands (nominal mm) x years, dB (b - a).
+    """
+    ra, rb = reported(mean_a, steps_a), reported(mean_b, steps_b)
+    common = [y for y in ra.columns if np.any(np.isclose(y, rb.columns))]
+    rb = rb.set_axis([ra.columns[np.argmin(np.abs(ra.columns - y))]
+                      for y in rb.columns], axis=1)
+    diff = rb[common] - ra[common]
+    return diff.set_axis(rough.nominal_mm(diff.index))
+
+
+def scheme_comparison(mean_p, steps_p, mean_r, steps_r,
+                      bands_mm=(40.0, 31.5, 16.0)) -> pd.DataFrame:
+    """Level of a few bands by year under both schemes, dB re 1 um."""
+    out = {}
+    for label, m, s in (("profiles", mean_p, steps_p),
+                        ("resynthesis", mean_r, steps_r)):
+        rep = reported(m, s).set_axis(rough.nominal_mm(m.index))
+        for b in bands_mm:
+            out[(label, b)] = rep.loc[b]
+    tab = pd.DataFrame(out)
+    tab.index.name = "year"
+    tab.columns.names = ["scheme", "band, mm"]
+    return tab

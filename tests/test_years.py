@@ -1,0 +1,159 @@
+"""Years of growth: adaptive steps, validity, the re-synthesis scheme, records."""
+
+import dataclasses
+import json
+import warnings
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from railcorr import growth, params, passage, validity, years
+from railcorr import roughness as rough
+
+TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
+NUM = passage.Numerics(evaluated_bays=4)
+KW = dict(n_realisations=2, numerics=NUM, progress=False, executor="serial")
+
+
+def test_adaptive_steps_meet_the_bound_and_converge_when_it_is_halved():
+    kw = dict(KW, years=0.5, adaptive=True)
+    coarse = growth.grow(TRACK, params.PASSENGER_TRAFFIC, max_step_db=0.8, **kw)
+    fine = growth.grow(TRACK, params.PASSENGER_TRAFFIC, max_step_db=0.4, **kw)
+    finer = growth.grow(TRACK, params.PASSENGER_TRAFFIC, max_step_db=0.2, **kw)
+    for g, bound in ((coarse, 0.8), (fine, 0.4), (finer, 0.2)):
+        assert g.steps["max_change_db"].max() <= bound + 1e-12
+        assert g.years.iloc[-1] == pytest.approx(0.5, abs=1e-12)
+        assert g.validity["valid"]
+    assert len(finer.years) > len(fine.years) > len(coarse.years)
+    d1 = np.abs(fine.spectra.iloc[:, -1] - coarse.spectra.iloc[:, -1]).max()
+    d2 = np.abs(finer.spectra.iloc[:, -1] - fine.spectra.iloc[:, -1]).max()
+    assert d2 < 0.3                 # dB: halving the bound changes little
+    assert d2 <= d1 + 0.02          # and less as the steps shrink
+
+
+def test_fixed_steps_are_those_of_the_realisation_parallel_scheme():
+    """grow is step-synchronous; each realisation's arithmetic unchanged."""
+    traffic = [params.PASSENGER_TRAFFIC, params.FREIGHT_TRAFFIC]
+    g = growth.grow(TRACK, traffic, n_steps=2, years=2.0, **KW)
+    jobs = growth._jobs(TRACK, traffic, rough.initial_spectrum(), 2, 2, 2.0,
+                        0, NUM, params.CONTACT, params.WEAR,
+                        rough.DEFAULT_N_PER_BAND, 0.010, 0.100)
+    par = growth.run_jobs(jobs, "serial", False)
+    for a, b in zip(g.realisation_spectra, par):
+        np.testing.assert_array_equal(a.to_numpy(), b[0].to_numpy())
+    assert list(g.years) == [0.0, 1.0, 2.0]
+    assert list(g.steps["passages"]) == [0.0, 230_000.0, 460_000.0]
+
+
+def test_a_run_leaving_validity_stops_warns_and_caches_nothing_outside(
+        tmp_path):
+    # a rough rail: the wheel bridges troughs in the first step already
+    rough_rail = rough.initial_spectrum() + 15.0
+    strict = validity.Validity(wear_position_reversals=0.0,
+                               floored_curvature=0.0,
+                               patch_outside_filter_table=0.0)
+    kw = dict(KW, initial=rough_rail, n_steps=4, years=4.0, validity=strict)
+    with pytest.warns(validity.RailcorrWarning, match="range of validity"):
+        g = growth.grow(TRACK, params.PASSENGER_TRAFFIC, **kw)
+    assert not g.validity["valid"]
+    assert g.validity["broken"]                   # names the counts
+    k = g.validity["left_at_step"]
+    assert k < 4 and g.spectra.shape[1] == k + 1  # no step beyond
+    assert g.years.iloc[-1] == g.validity["left_at_years"]
+    with pytest.warns(validity.RailcorrWarning):
+        mean, _, meta, _ = growth.cached_grow(
+            "left", TRACK, params.PASSENGER_TRAFFIC, directory=tmp_path, **kw)
+    assert mean.shape[1] == k + 1
+    assert np.isfinite(mean.to_numpy()).all()
+    assert mean.to_numpy().max() <= validity.VALIDITY.max_level_db
+    steps = growth.read_cached_steps("left", tmp_path)
+    assert list(steps["years"]) == list(g.years)
+    assert "max_wear_position_reversals" in steps
+
+
+def test_the_level_bound_refuses_and_never_clips():
+    with pytest.raises(ValueError, match="40 dB"):
+        validity.check_levels([10.0, 41.0])
+    with pytest.raises(ValueError, match="non-finite"):
+        validity.check_levels([np.nan])
+    validity.check_levels([40.0])
+    with pytest.raises(ValueError, match="floored_curvature"):
+        validity.Validity(floored_curvature=-1.0)
+
+
+def test_validity_verdict_uses_the_share_of_time_steps():
+    ok = {"passage_steps": 10_000, "wear_position_reversals": 10}
+    bad = {"passage_steps": 10_000, "wear_position_reversals": 11}
+    lost = {"passage_steps": 10_000, "lost_contact_steps": 1}
+    assert validity.step_verdict([ok]) == {}
+    assert validity.step_verdict([ok, bad]) == {"wear_position_reversals": 11}
+    assert validity.step_verdict([lost]) == {"lost_contact_steps": 1}
+
+
+def test_resynthesis_with_zero_wear_returns_the_initial_spectrum():
+    g = growth.grow(TRACK, params.PASSENGER_TRAFFIC, n_steps=3, years=3.0,
+                    scheme="resynthesis", wear=params.Wear(coefficient=0.0),
+                    **KW)
+    target = rough.initial_spectrum()
+    np.testing.assert_allclose(g.spectra[1], g.spectra[0], atol=1e-12)
+    x0, x1 = passage.evaluation_window(TRACK, NUM)
+    for k in (2, 3):
+        # new phases each step, from the unchanged synthesis input: the
+        # spectrum is exactly the synthesis round trip of the initial one
+        trips = []
+        for i in range(2):
+            p = rough.synthesize(target, TRACK.length,
+                                 seed=np.random.SeedSequence([i, k - 1]))
+            sel = (p.x >= x0 - 1e-9) & (p.x < x1 - 1e-9)
+            trips.append(rough.band_levels(rough.Profile(x=p.x[sel],
+                                                         r=p.r[sel])))
+        np.testing.assert_allclose(g.spectra[k],
+                                   rough.average_spectra(trips), atol=1e-9)
+        assert not np.allclose(g.spectra[k], g.spectra[0])
+        assert np.abs(g.spectra[k] - target).max() < 6.0   # 2 x 4 bays
+
+
+def test_bad_scheme_and_bound_are_refused():
+    with pytest.raises(ValueError, match="scheme"):
+        growth.grow(TRACK, params.PASSENGER_TRAFFIC, scheme="x", **KW)
+    with pytest.raises(ValueError, match="max_step_db"):
+        growth.grow(TRACK, params.PASSENGER_TRAFFIC, adaptive=True,
+                    max_step_db=0.0, **KW)
+    with pytest.raises(TypeError, match="validity"):
+        growth.grow(TRACK, params.PASSENGER_TRAFFIC, validity={}, **KW)
+
+
+def test_new_arguments_at_their_defaults_leave_the_records_unchanged():
+    meta = json.loads((growth.RESULTS_DIR / "year_passenger.json").read_text())
+    args = (params.SILENT_TRACK, [params.PASSENGER_TRAFFIC],
+            rough.initial_spectrum(), 7, 1, 1.0, 0,
+            passage.Numerics(evaluated_bays=20), params.CONTACT, params.WEAR,
+            rough.DEFAULT_N_PER_BAND)
+    rec = growth.parameter_record(*args)
+    assert growth.parameter_hash(rec) == meta["hash"]
+    same = growth.parameter_record(*args, scheme="profiles", adaptive=False,
+                                   max_step_db=3.0,
+                                   validity=validity.Validity())
+    assert same == rec
+    for kw in (dict(scheme="resynthesis"), dict(adaptive=True),
+               dict(validity=validity.Validity(lost_contact=0.1))):
+        assert growth.parameter_hash(
+            growth.parameter_record(*args, **kw)) != meta["hash"]
+
+
+def test_site_table_reads_a_short_run_and_says_where_validity_ended():
+    yrs = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5]
+    idx = rough.initial_spectrum().index
+    mean = pd.DataFrame({k: rough.initial_spectrum() + 2.0 * y
+                         for k, y in enumerate(yrs)})
+    mean.index = idx
+    steps = pd.DataFrame({"years": yrs,
+                          "reported": [True, False, True, False, True, False]})
+    tab = years.site_table(mean, steps, 22.0)
+    assert tab.loc["growth at 40 mm, dB/year", "model"] == pytest.approx(2.0)
+    assert "outside validity from year 2.5" in tab.iloc[0]["model read at"]
+    assert tab.iloc[3]["model"] == "yes"
+    level = rough.initial_spectrum()[tab.index.size and idx[5]] + 4.0
+    assert tab.iloc[1]["model"] == pytest.approx(
+        rough.peak_to_peak_from_band(level) * 1e6)
