@@ -91,8 +91,9 @@ class GrowthResult:
         ``valid`` (False when the run stopped on leaving the range of
         validity, :mod:`railcorr.validity`), ``left_at_years`` and
         ``left_at_step`` (the rail the model could not take further: the
-        last one in the result) and ``broken`` (diagnostic -> largest
-        count of that step).
+        last one in the result), ``broken`` (diagnostic -> largest
+        count of that step) and ``diagnostics`` (that step's counts per
+        realisation).
     steps : pandas.DataFrame
         One row per step (:func:`step_table`): time, passages, whether it
         is a reported step, the largest change of the mean spectrum in dB
@@ -211,6 +212,7 @@ def _class_depth(args):
     diag = {k: int(v) for k, v in res.diagnostics.items()
             if k.endswith(("_steps", "_table", "_reversals"))}
     diag["passage_steps"] = int(res.diagnostics["steps"])
+    diag["passage_s"] = float(res.diagnostics["total_s"])   # wall time
     return t.passages_per_year * per_step * res.wear_depth[:m], diag
 
 
@@ -450,7 +452,8 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                 broken = step_verdict([d for _, d in sums], validity)
                 if broken:
                     verdict = {"valid": False, "left_at_years": float(t),
-                               "left_at_step": int(k), "broken": broken}
+                               "left_at_step": int(k), "broken": broken,
+                               "diagnostics": [d for _, d in sums]}
                     counts = ", ".join(f"{key} {v}" for key, v in
                                        broken.items())
                     warnings.warn(RailcorrWarning(

@@ -9,8 +9,8 @@ roughness was measured in 1996-2000, years :data:`FIELD_FIRST_YEAR` to
 :data:`RUNS` names the cached runs of notebook 04 and
 ``python -m railcorr reproduce``: the site's 22 years with adaptive steps
 (the default bound, :data:`railcorr.growth.MAX_STEP_DB`), the same with
-half the bound (the step-convergence study) and the paper's re-synthesis
-scheme.  Each stops where it leaves the range of validity
+half the bound (the step-convergence study) and both schemes at reduced
+fidelity.  Each stops where it leaves the range of validity
 (:mod:`railcorr.validity`).  :func:`site_table` compares a run with the
 site, :func:`convergence` two runs with different bounds.
 """
@@ -24,7 +24,8 @@ from railcorr import growth, params, passage, paper_targets
 from railcorr import roughness as rough
 
 __all__ = ["SITE_TRAFFIC", "SITE_YEARS", "FIELD_FIRST_YEAR",
-           "FIELD_LAST_YEAR", "RUNS", "run_kwargs", "run", "cached",
+           "FIELD_LAST_YEAR", "RUNS", "SCHEME_KWARGS", "run_kwargs", "run",
+           "cached", "reported", "validity_shares",
            "valid_years", "site_table", "convergence", "scheme_comparison"]
 
 #: Mixed traffic of the site: every class passes in every step.
@@ -34,29 +35,37 @@ SITE_YEARS = 22
 #: The measurements of 1996-2000 are years 18-22 of the traffic.
 FIELD_FIRST_YEAR, FIELD_LAST_YEAR = 18, 22
 
-#: name -> the arguments of :func:`railcorr.growth.grow` beyond
-#: :func:`run_kwargs` (full fidelity; quick mode shrinks all alike).
-RUNS = {
-    "04_site_22yr": {},
-    "04_site_22yr_half_step": {"max_step_db": growth.MAX_STEP_DB / 2},
-    "04_site_resynthesis_8yr": {"scheme": "resynthesis", "n_steps": 8,
-                                "years": 8.0},
-}
-
-
 def run_kwargs(quick: bool = False) -> dict:
-    """The common arguments of the runs: fidelity, years, adaptive steps.
+    """The common arguments of the site runs: fidelity, years, adaptive.
 
     Full fidelity is ``Numerics``' default, 7 realisations x 20 bays, over
     the site's 22 years reported every year; quick mode is 2 x 6 bays over
-    half a year, the same code.
+    a quarter of a year, the same code.
     """
     if quick:
         return dict(n_realisations=2, numerics=passage.Numerics(
-            evaluated_bays=6), n_steps=1, years=0.5, adaptive=True, seed=0)
+            evaluated_bays=6), n_steps=1, years=0.25, adaptive=True, seed=0)
     return dict(n_realisations=7, numerics=passage.Numerics(),
                 n_steps=SITE_YEARS, years=float(SITE_YEARS), adaptive=True,
                 seed=0)
+
+
+#: The schemes compared at reduced fidelity (2 realisations x 6 bays, 6
+#: years reported every year): the comparison is of the schemes' trend
+#: over the years, and the re-synthesis runs long before it leaves validity.
+SCHEME_KWARGS = dict(n_realisations=2, numerics=passage.Numerics(
+    evaluated_bays=6), n_steps=6, years=6.0, adaptive=True, seed=0)
+
+#: name -> the arguments of :func:`railcorr.growth.grow` (traffic
+#: :data:`SITE_TRAFFIC`); quick mode takes :func:`run_kwargs` ``(True)``
+#: for the fidelity and span and keeps the rest.
+RUNS = {
+    "04_site_22yr": run_kwargs(),
+    "04_site_22yr_half_step": {**run_kwargs(),
+                               "max_step_db": growth.MAX_STEP_DB / 2},
+    "04_schemes_profiles": dict(SCHEME_KWARGS),
+    "04_schemes_resynthesis": {**SCHEME_KWARGS, "scheme": "resynthesis"},
+}
 
 
 def run(name: str, quick: bool = False, directory=None, executor="process",
@@ -72,14 +81,14 @@ def run(name: str, quick: bool = False, directory=None, executor="process",
     meta : dict
         The sidecar.
     """
-    kw = {**run_kwargs(quick), **RUNS[name]}
+    kw = dict(RUNS[name])
+    if quick:
+        kw.update(run_kwargs(True))
+    label = name + ("_quick" if quick else "")
     mean, spread, meta, _ = growth.cached_grow(
-        name + ("_quick" if quick else ""), params.SILENT_TRACK,
-        list(SITE_TRAFFIC), directory=directory, executor=executor,
-        progress=progress, keep_profiles=False, **kw)
-    steps = growth.read_cached_steps(name + ("_quick" if quick else ""),
-                                     directory)
-    return mean, spread, steps, meta
+        label, params.SILENT_TRACK, list(SITE_TRAFFIC), directory=directory,
+        executor=executor, progress=progress, keep_profiles=False, **kw)
+    return mean, spread, growth.read_cached_steps(label, directory), meta
 
 
 def cached(name: str, directory=None):
@@ -157,9 +166,13 @@ def site_table(mean: pd.DataFrame, steps: pd.DataFrame,
     grows = bool(np.all(rate[above] > 0))
     read = f"year {at:.3g}" + note_out
     read_rate = f"years {y0:.3g}-{at:.3g}" + note_out
+    grown = level - rep[yrs[0]]
+    largest = float(rough.nominal_mm([grown.idxmax()])[0])
     rows = [
-        ("dominant band, mm", dominant, t["field_dominant_wavelength_mm"],
-         read),
+        ("dominant band (highest level), mm", dominant,
+         t["field_dominant_wavelength_mm"], read),
+        ("band of largest growth since the rebuild, mm", largest,
+         t["field_dominant_wavelength_mm"], read),
         (f"peak to peak at {rough.nominal_mm([b315])[0]:g} mm (as a sine), um",
          ptp, t["sample_ptp_um"], read),
         (f"growth at {rough.nominal_mm([b40])[0]:g} mm, dB/year",
@@ -198,3 +211,23 @@ def scheme_comparison(mean_p, steps_p, mean_r, steps_r,
     tab.index.name = "year"
     tab.columns.names = ["scheme", "band, mm"]
     return tab
+
+
+def validity_shares(steps: pd.DataFrame, validity=None) -> pd.DataFrame:
+    """Each step's largest diagnostic count as a share of its passages'
+    time steps, beside the thresholds of the range of validity.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: the steps' years (and a last row ``threshold``); columns:
+        the diagnostics of :data:`railcorr.validity.DIAGNOSTIC_KEYS`.
+    """
+    from railcorr import validity as val
+
+    v = val.VALIDITY if validity is None else validity
+    n = steps["max_passage_steps"].where(steps["max_passage_steps"] > 0)
+    tab = pd.DataFrame({k: steps[f"max_{k}"] / n for k in val.DIAGNOSTIC_KEYS})
+    tab.index = [f"{y:.4g}" for y in steps["years"]]
+    tab.loc["threshold"] = pd.Series(v.thresholds())
+    return tab.iloc[1:]           # step 0 has no passages

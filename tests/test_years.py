@@ -153,7 +153,35 @@ def test_site_table_reads_a_short_run_and_says_where_validity_ended():
     tab = years.site_table(mean, steps, 22.0)
     assert tab.loc["growth at 40 mm, dB/year", "model"] == pytest.approx(2.0)
     assert "outside validity from year 2.5" in tab.iloc[0]["model read at"]
-    assert tab.iloc[3]["model"] == "yes"
+    assert tab.iloc[4]["model"] == "yes"
     level = rough.initial_spectrum()[tab.index.size and idx[5]] + 4.0
-    assert tab.iloc[1]["model"] == pytest.approx(
+    assert tab.iloc[2]["model"] == pytest.approx(
         rough.peak_to_peak_from_band(level) * 1e6)
+
+
+def test_committed_site_runs_match_their_records_and_stay_in_bounds():
+    """Notebook 04's committed runs were made from today's parameters (else
+    its full mode would recompute), stopped inside validity, within 40 dB."""
+    for name, kw in years.RUNS.items():
+        meta = json.loads((growth.RESULTS_DIR / f"{name}.json").read_text())
+        rec = growth.parameter_record(
+            params.SILENT_TRACK, list(years.SITE_TRAFFIC),
+            rough.initial_spectrum(), kw["n_realisations"], kw["n_steps"],
+            kw["years"], kw["seed"], kw["numerics"], params.CONTACT,
+            params.WEAR, rough.DEFAULT_N_PER_BAND,
+            scheme=kw.get("scheme", "profiles"), adaptive=kw["adaptive"],
+            max_step_db=kw.get("max_step_db", growth.MAX_STEP_DB))
+        assert meta["hash"] == growth.parameter_hash(rec), name
+        mean, spread, steps, _ = years.cached(name)
+        assert steps is not None and len(steps) == mean.shape[1], name
+        assert np.all(np.diff(steps["years"]) > 0)
+        assert steps["years"].iloc[-1] <= kw["years"] + 1e-9
+        validity.check_levels(mean.to_numpy(), what=name)
+
+
+def test_every_committed_growth_level_is_finite_and_at_most_40_db():
+    for csv in sorted(growth.RESULTS_DIR.glob("*.csv")):
+        table = pd.read_csv(csv, index_col=0)
+        cols = [c for c in table.columns if str(c).startswith("mean_step_")]
+        if cols:
+            validity.check_levels(table[cols].to_numpy(), what=csv.name)
