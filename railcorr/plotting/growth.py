@@ -20,7 +20,7 @@ import pandas as pd
 from railcorr import roughness as rough
 from railcorr.plotting.roughness import band_axis
 
-__all__ = ["change_table", "runaway_step", "growth_versus_scale", "wear_coefficient_for_growth",
+__all__ = ["change_table", "growth_versus_scale", "wear_coefficient_for_growth",
            "wear_maximum_offsets", "plot_growth_spectra", "plot_step_difference",
            "plot_years", "plot_growth_versus_cw", "plot_wear_offsets"]
 
@@ -52,30 +52,6 @@ def change_table(initial: pd.Series, after: Mapping[str, pd.Series]
     df = pd.DataFrame(out)
     df.index = _nominal_index(df.index)
     return df
-
-
-def runaway_step(spectra: pd.DataFrame, threshold_db: float = 1.0):
-    """The first step in which every band rises by more than ``threshold_db``.
-
-    Corrugation growth raises some bands; a step that lifts all of them at
-    once, the long waves the traffic does not wear included, is a runaway
-    of the scheme (the profile has left the range where the one-passage
-    wear times the passages of the step is meaningful), not growth.
-
-    Parameters
-    ----------
-    spectra : pandas.DataFrame, dB
-        Bands x steps (step 0 the initial).
-    threshold_db : float, dB
-
-    Returns
-    -------
-    int or None
-        The step (column position), or None when there is none.
-    """
-    rise = spectra.diff(axis=1).iloc[:, 1:]
-    bad = np.flatnonzero((rise > threshold_db).all(axis=0).to_numpy())
-    return int(bad[0]) + 1 if bad.size else None
 
 
 def _band_powers(result, scales: Sequence[float], lambda_min_m=0.010,
