@@ -177,7 +177,37 @@ def step_growth(out: Path, quick: bool, rows: list):
                  float(growth_frt.abs().max()), float("nan"), "dB"))
 
 
-STEPS = [step_track, step_roughness, step_passage, step_growth]
+def step_years(out: Path, quick: bool, rows: list):
+    """Notebook 04: the site's years (validity, converged steps, field)."""
+    from railcorr import years
+
+    directory = (out / "cache") if quick else None
+    ex = _settings(quick)["executor"]
+    mean, _, steps, _ = years.run("04_site_22yr", quick=quick,
+                                  directory=directory, executor=ex)
+    half, _, steps_h, _ = years.run("04_site_22yr_half_step", quick=quick,
+                                    directory=directory, executor=ex)
+    req = years.run_kwargs(quick)["years"]
+    table = years.site_table(mean, steps, req)
+    _csv(table, out / "04_site_years.csv")
+    _csv(steps, out / "04_site_steps.csv")
+    end = years.valid_years(steps, req)
+    conv = years.convergence(mean, steps, half, steps_h)
+    t = paper_targets()["value"]
+    rows.append(("site run: last year inside validity (years)",
+                 end["last_year"], float(req), "year"))
+    rows.append(("site run: largest change on halving the step bound (dB)",
+                 float(conv.abs().to_numpy().max()), float("nan"), "dB"))
+    for quantity, target in ((table.index[0], "field_dominant_wavelength_mm"),
+                             (table.index[1], "field_dominant_wavelength_mm"),
+                             (table.index[2], "sample_ptp_um"),
+                             (table.index[3], "field_annual_growth_db")):
+        rows.append((f"site: {quantity} ({table.loc[quantity, 'model read at']})",
+                     float(table.loc[quantity, "model"]), float(t[target]),
+                     quantity.rsplit(", ", 1)[-1]))
+
+
+STEPS = [step_track, step_roughness, step_passage, step_growth, step_years]
 
 
 def reproduce(out: Path, quick: bool) -> pd.DataFrame:

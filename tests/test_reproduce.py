@@ -12,13 +12,17 @@ def test_quick_reproduction_writes_every_table_and_figure(tmp_path):
     for name in ("01_characteristic_frequencies.csv", "01_mobility.png",
                  "02_round_trip.csv", "02_realisations.png",
                  "03_wear_spectra.csv", "03_wear_spectra.png",
-                 "04_one_year.csv", "04_one_year.png", "summary.csv"):
+                 "04_one_year.csv", "04_one_year.png", "04_site_years.csv",
+                 "04_site_steps.csv", "summary.csv"):
         assert (tmp_path / name).stat().st_size > 0, name
     assert {"quantity", "railcorr", "paper", "difference"} <= set(summary)
     # the paper's passenger band at 130 km/h is reproduced
     row = summary.set_index("quantity").loc[
         "wear peak band, passenger 130 (mm)"]
     assert row["railcorr"] == row["paper"] == 31.5
+    # the site's years: the run's last valid year is reported
+    assert "site run: last year inside validity (years)" in set(
+        summary["quantity"])
     # caches carry their provenance and are reused on a rerun
     meta = json.loads((tmp_path / "cache" / "year_passenger_quick.json")
                       .read_text())
