@@ -2,17 +2,27 @@
 
 Prints the wall time of one year of passenger traffic (7 realisations, 20
 evaluated bays, one step) run serially and through a process pool over the
-machine's cores.  Each worker process builds the track's complex modes once
+machine's cores; each worker process builds the track's complex modes once
 (a fixed cost per process, printed separately).
+
+``--years`` instead runs the site's 22 years at full fidelity
+(:data:`railcorr.years.RUNS` ``["04_site_22yr"]``: 7 realisations x 20
+bays, mixed passenger and freight traffic, adaptive steps, stopping where
+the run leaves the range of validity) once, uncached, and prints the wall
+time split between the passages (the sum of their own wall times over the
+workers, divided by the workers) and the rest (step choice, band spectra,
+re-synthesis, bookkeeping).  It takes tens of minutes: run it once.
 """
 
+import argparse
 import os
+import tempfile
 import time
 
 from railcorr import growth, params, passage
 
 
-def main():
+def one_year():
     track = params.SILENT_TRACK
     t0 = time.perf_counter()
     passage.complex_modes(track, float("inf"))
@@ -29,6 +39,44 @@ def main():
     print(f"  serial (modes already built)          {t_serial:6.1f} s")
     print(f"  process pool, {os.cpu_count()} workers (incl. their "
           f"modes) {t_pool:6.1f} s")
+
+
+def site_years():
+    import warnings
+
+    from railcorr import years
+
+    kw = dict(years.RUNS["04_site_22yr"])
+    workers = os.cpu_count() or 1
+    t0 = time.perf_counter()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        g = growth.grow(params.SILENT_TRACK, list(years.SITE_TRAFFIC),
+                        executor="process", progress=False,
+                        keep_profiles=False, **kw)
+    wall = time.perf_counter() - t0
+    diags = [d for real in g.diagnostics for d in real]
+    diags += g.validity.get("diagnostics", [])        # the stopping step
+    passages = sum(d.get("passage_s", 0.0) for d in diags)
+    n_pass = len(diags) * len(years.SITE_TRAFFIC)
+    per_worker = passages / workers
+    print(f"site, {kw['n_realisations']} realisations x "
+          f"{kw['numerics'].evaluated_bays} bays, {len(g.years) - 1} adaptive "
+          f"steps to year {g.years.iloc[-1]:.3g} of {kw['years']:g}"
+          + (" (stopped: left the range of validity)" if caught else ""))
+    print(f"  wall time                             {wall:8.1f} s")
+    print(f"  passages ({n_pass}), {workers} workers"
+          f"                 {per_worker:8.1f} s "
+          f"({passages / max(n_pass, 1):.2f} s each, single-worker)")
+    print(f"  the rest (modes, step choice, spectra) {wall - per_worker:8.1f} s")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--years", action="store_true",
+                    help="the site's 22 years at full fidelity (long)")
+    args = ap.parse_args()
+    site_years() if args.years else one_year()
 
 
 if __name__ == "__main__":
