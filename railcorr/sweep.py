@@ -87,7 +87,7 @@ class Variant:
         object.__setattr__(self, "value",
                            checks.number("Variant.value", self.value,
                                          unit=self.unit))
-        gr._check(self.traffic, 1, 1, 1.0)
+        gr.check_schedule(self.traffic, 1, 1, 1.0)
         if not isinstance(self.track, Track):
             raise ValueError("Variant.track must be a railcorr.params.Track, "
                              f"got {type(self.track).__name__}")
@@ -158,14 +158,14 @@ def run(variants: Sequence[Variant], *, initial: pd.Series | None = None,
         share their initial profiles across variants).
     """
     variants = _check_variants(variants)
-    seed = gr._check_run(variants[0].track, seed, executor, numerics,
+    seed = gr.check_run(variants[0].track, seed, executor, numerics,
                          contact, variants[0].wear)
     o = _options(initial, n_realisations, n_steps, years, seed, numerics,
                  contact, n_per_band, lambda_min_m, lambda_max_m)
     jobs, owner = [], []
     for k, v in enumerate(variants):
-        gr._check(v.traffic, n_realisations, n_steps, years)
-        js = gr._jobs(v.track, list(v.traffic), o["spectrum"],
+        gr.check_schedule(v.traffic, n_realisations, n_steps, years)
+        js = gr.realisation_jobs(v.track, list(v.traffic), o["spectrum"],
                       n_realisations, n_steps, years, seed, numerics,
                       contact, v.wear, n_per_band, lambda_min_m,
                       lambda_max_m)

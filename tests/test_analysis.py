@@ -1,5 +1,6 @@
-"""The analysis that moved below the figures: the paper's cases, the
-runaway detector, the Cw calibration and the remedy ranking."""
+"""The analysis that moved below the figures: the paper's cases, the Cw
+calibration and the remedy ranking (the runaway detector gave way to the
+range of validity, tests/test_years.py)."""
 
 import types
 
@@ -25,24 +26,6 @@ def test_the_paper_cases_are_defined_once_with_their_targets():
         assert targets[c.target_key] in rough.nominal_mm(
             rough.initial_spectrum().index), c
     assert linear.PAPER_CASES is passage.PAPER_CASES
-
-
-def _spectra(rises):
-    """Bands x steps, each step adding ``rises[k]`` (per band) in dB."""
-    bands = rough.initial_spectrum().index
-    levels = [np.zeros(len(bands))]
-    for r in rises:
-        levels.append(levels[-1] + np.broadcast_to(r, len(bands)))
-    return pd.DataFrame(np.array(levels).T, index=bands)
-
-
-def test_runaway_is_the_first_step_lifting_every_band():
-    n = len(rough.initial_spectrum())
-    growth_only = np.where(np.arange(n) > n // 2, 3.0, 0.0)  # short waves
-    assert growth.runaway_step(_spectra([growth_only] * 4)) is None
-    spectra = _spectra([growth_only, growth_only, 2.0, 5.0])
-    assert growth.runaway_step(spectra) == 3
-    assert growth.runaway_step(spectra, threshold_db=3.0) == 4
 
 
 def _fake_run(seed=0, n_real=3):

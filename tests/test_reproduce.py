@@ -18,7 +18,8 @@ import pytest
 from railcorr import reproduce
 
 TABLES = ("01_characteristic_frequencies.csv", "02_round_trip.csv",
-          "03_wear_spectra.csv", "04_one_year.csv", "summary.csv")
+          "03_wear_spectra.csv", "04_one_year.csv", "04_site_years.csv",
+          "04_site_steps.csv", "summary.csv")
 FIGURES = ("01_mobility.png", "02_realisations.png", "03_wear_spectra.png",
            "04_one_year.png")
 
@@ -65,6 +66,9 @@ def test_quick_reproduction_runs_without_matplotlib(headless):
     # the paper's passenger band at 130 km/h is reproduced
     row = summary.loc["wear peak band, passenger 130 (mm)"]
     assert row["railcorr"] == row["paper"] == 31.5
+    # the site's years: the run's last valid year is reported
+    assert "site run: last year inside validity (years)" in set(
+        summary.index)
     # caches carry their provenance
     meta = json.loads((out / "cache" / "year_passenger_quick.json")
                       .read_text())
