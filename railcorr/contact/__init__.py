@@ -1,0 +1,27 @@
+"""Wheel-rail contact: 3D Hertz, Kalker's creep coefficient, saturation.
+
+The contact model of docs/model.md sections 3 and 9, by job:
+
+- :mod:`railcorr.contact.normal_contact` -- all of it, until it is split.
+"""
+
+from railcorr.contact.normal_contact import (
+    C11_A_GT_B, C11_A_LE_B, C11_POISSON, C11_RATIO, HertzCoefficients,
+    HertzResult, HertzTable, creep_force, creep_force_and_derivative,
+    creep_force_derivative, creep_force_kernel, creep_force_kernel_dn,
+    creepage_from_force, curvature_sum_across, curvature_sum_along,
+    effective_modulus, floor_curvature, force_from_approach, hertz,
+    hertz_coefficients, hertz_constant, hertz_curvatures, hertz_stiffness,
+    kalker_c11, saturate, shear_modulus)
+
+__all__ = [
+    "HertzCoefficients", "HertzResult", "HertzTable",
+    "effective_modulus", "shear_modulus",
+    "curvature_sum_along", "curvature_sum_across", "floor_curvature",
+    "hertz_coefficients", "hertz_curvatures", "hertz", "hertz_constant",
+    "force_from_approach", "hertz_stiffness",
+    "kalker_c11", "saturate", "creep_force", "creep_force_derivative",
+    "creep_force_and_derivative", "creepage_from_force",
+    "creep_force_kernel", "creep_force_kernel_dn",
+    "C11_POISSON", "C11_RATIO", "C11_A_LE_B", "C11_A_GT_B",
+]
