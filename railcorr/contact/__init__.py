@@ -1,12 +1,18 @@
 """Wheel-rail contact: 3D Hertz, Kalker's creep coefficient, saturation.
 
-The contact model of docs/model.md sections 3 and 9, by job:
+The contact model of docs/model.md sections 3 and 9, one file per job:
 
-- :mod:`railcorr.contact.normal_contact` -- the rest, until it is split.
-- :mod:`railcorr.contact.hertz_table` -- Hertz tabulated in the curvature.
-- :mod:`railcorr.contact.kalker` -- Kalker's creep coefficient C11.
-- :mod:`railcorr.contact.creep` -- the saturated creep force and its
-  compiled twin.
+- :mod:`railcorr.contact.normal_contact` -- normal contact: elastic
+  constants, curvature sums, the exact 3D Hertz solution;
+- :mod:`railcorr.contact.hertz_table` -- that solution tabulated in the
+  along-rail curvature, for time loops (:class:`HertzTable`);
+- :mod:`railcorr.contact.kalker` -- Kalker's creep coefficient C11
+  (Table E.3);
+- :mod:`railcorr.contact.creep` -- the longitudinal creep force, Kalker's
+  linear law saturated by Shen-Hedrick-Elkins, and its numba twin.
+
+Every public name is importable from here, as before the split
+(``from railcorr.contact import creep_force``).
 """
 
 from railcorr.contact.creep import (

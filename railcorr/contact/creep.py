@@ -1,7 +1,7 @@
 """The longitudinal creep force: Kalker's linear law, Shen-Hedrick-Elkins.
 
-The paper's tangential contact (docs/model.md section 3; signs in section 9):
-Kalker's linear force ``F_lin = G a b C11 gamma_x`` (C11 from
+The paper's tangential contact (its Sect. 4; docs/model.md section 3, signs
+in section 9): Kalker's linear force ``F_lin = G a b C11 gamma_x`` (C11 from
 :func:`railcorr.contact.kalker.kalker_c11`), saturated with the law of Shen,
 Hedrick and Elkins (:func:`saturate`): with ``beta = |F_lin| / (mu N)``,
 ``F = F_lin (1 - beta/3 + beta^2/27)`` for beta <= 3 and ``mu N sign(F_lin)``

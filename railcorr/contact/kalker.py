@@ -1,8 +1,8 @@
 """Kalker's linear creep coefficient C11 of an elliptical contact patch.
 
 Kalker's linear theory gives the longitudinal creep force
-``F_lin = G a b C11 gamma_x`` (docs/model.md section 3, the paper's
-tangential contact).  This file holds his Table E.3 (:data:`C11_A_LE_B`,
+``F_lin = G a b C11 gamma_x`` (the paper's tangential contact, its Sect. 4;
+docs/model.md section 3).  This file holds his Table E.3 (:data:`C11_A_LE_B`,
 :data:`C11_A_GT_B`) and :func:`kalker_c11`, the interpolation in the ellipse
 ratio a/b (a along the rail, b across) and in Poisson's ratio, with the
 limits beyond the table.

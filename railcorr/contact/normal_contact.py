@@ -1,77 +1,48 @@
-"""Wheel-rail contact: 3D Hertz, Kalker's creep coefficient, saturation.
+"""Normal wheel-rail contact: 3D Hertz, solved exactly.
 
-The contact model of the paper's section on train-track interaction
-(docs/model.md sections 3 and 9):
+The paper's normal contact (its Sect. 4; docs/model.md sections 3 and 9):
+Hertz's elliptical point contact, solved exactly with complete elliptic
+integrals (Carlson's R_F and R_D, ``scipy.special.elliprf/elliprd``:
+K = R_F, K - E = m R_D / 3, which avoids the cancellation of K - E near a
+circle; the tests check them against ``ellipk/ellipe``).  Also the elastic
+constants and the curvature sums it needs.
 
-* **Normal contact** -- Hertz's elliptical point contact, solved exactly with
-  complete elliptic integrals (Carlson's R_F and R_D,
-  ``scipy.special.elliprf/elliprd``: K = R_F, K - E = m R_D / 3, which avoids
-  the cancellation of K - E near a circle; the tests check them against
-  ``ellipk/ellipe``).  The patch has semi-axes ``a`` **along the
-  rail** (rolling direction x) and ``b`` **across the rail** (y); either may
-  be the larger.  The geometry enters through two *sums of principal
-  curvatures* of wheel and rail (1/m):
+The patch has semi-axes ``a`` **along the rail** (rolling direction x) and
+``b`` **across the rail** (y); either may be the larger.  The geometry
+enters through two *sums of principal curvatures* of wheel and rail (1/m):
 
-  - along the rail: ``curvature_along = 1/R - r''`` (wheel rolling radius R,
-    roughness r(x) positive up, so a crest, r'' < 0, adds curvature and
-    shortens the patch);
-  - across the rail: ``curvature_across = 1/R_crown + 1/R_tread`` (an
-    infinite radius is a flat profile).
+- along the rail: ``curvature_along = 1/R - r''`` (wheel rolling radius R,
+  roughness r(x) positive up, so a crest, r'' < 0, adds curvature and
+  shortens the patch);
+- across the rail: ``curvature_across = 1/R_crown + 1/R_tread`` (an
+  infinite radius is a flat profile).
 
-  Hertz's half-curvatures are A = curvature_along / 2 and
-  B = curvature_across / 2 (gap h = A x^2 + B y^2).  The major axis of the
-  ellipse lies along the direction of the *smaller* curvature.
-  For a curvature ratio fixed, ``a = alpha N^(1/3)``, ``b = beta N^(1/3)``,
-  ``approach = gamma N^(2/3)`` and ``N = C_H approach^(3/2)`` with
-  ``C_H = gamma^(-3/2)`` (:class:`HertzCoefficients`).
-* **Tangential contact** -- longitudinal creep force
-  ``F_lin = G a b C11 gamma_x`` (Kalker's linear theory, C11 from his Table
-  E.3, :func:`kalker_c11`), saturated with Shen, Hedrick & Elkins
-  (:func:`saturate`, :func:`creep_force`).
+Hertz's half-curvatures are A = curvature_along / 2 and
+B = curvature_across / 2 (gap h = A x^2 + B y^2).  The major axis of the
+ellipse lies along the direction of the *smaller* curvature.
+For a curvature ratio fixed, ``a = alpha N^(1/3)``, ``b = beta N^(1/3)``,
+``approach = gamma N^(2/3)`` and ``N = C_H approach^(3/2)`` with
+``C_H = gamma^(-3/2)`` (:class:`HertzCoefficients`, which also carries
+Kalker's C11 of the patch shape, :mod:`railcorr.contact.kalker`).
 
 Conventions
 -----------
-* Creepage ``gamma_x = (Omega R - v + u_s')/v`` is positive in traction
-  (the wheel surface runs faster than the rail surface; docs/model.md section
-  9), with ``u_s'`` the velocity of the rail-head surface **in the direction
-  of travel** (``+h psi_dot``, :mod:`railcorr.track`): wheel material moves
-  at ``v - Omega R``, rail material at ``u_s'``, and a locked wheel on a rail
-  whose surface moves forward at ``v`` does not slip.
-* The creep force ``F`` returned by :func:`creep_force` is the longitudinal
-  force that the **rail exerts on the wheel**, positive **in the direction
-  of travel**.  It has the sign of the creepage: positive (driving) for
-  positive creepage.  The rail receives ``-F``.  The wheel equation is then
-  ``J dOmega/dt = T - R F``.
 * ``N <= 0`` is loss of contact: the vectorised routines return zero patch,
-  zero approach and zero forces for those entries (no NaN).  Non-finite
-  inputs, non-positive radii or curvatures raise ``ValueError`` naming the
-  parameter.
+  zero approach and zero peak pressure for those entries (no NaN).
+  Non-finite inputs, non-positive radii or curvatures raise ``ValueError``
+  naming the parameter.
 * SI units throughout (N, m, Pa).
-
-The time-domain solver evaluates the contact every time step with the
-along-rail curvature changing with the roughness: :class:`HertzTable`
-tabulates everything that depends only on the curvature (alpha, beta, gamma,
-C_H, C11) once per wheel and contact, and interpolates (relative error
-< 1e-6 against the exact solution).
 
 References
 ----------
 .. [1] K. L. Johnson, *Contact Mechanics*, Cambridge University Press, 1985,
    sections 3.7 (pressure on an elliptical region) and 4.2 (Hertz
    theory of elastic contact).
-.. [2] J. J. Kalker, *Three-dimensional Elastic Bodies in Rolling Contact*,
-   Kluwer, 1990, Appendix E, Table E.3 (creepage coefficients C_ij) and the
-   asymptotes for slender ellipses.
-.. [3] E. A. H. Vollebregt, CONTACT (Apache-2.0), ``src/m_hertz.f90``,
-   subroutines ``hzcalc3d`` and ``linrol``: Table E.3 as used here, the
-   interpolation in the ellipse ratio and the quadratic interpolation of
-   1/C in Poisson's ratio.
-.. [4] Z. Y. Shen, J. K. Hedrick, J. A. Elkins, "A comparison of alternative
-   creep force models for rail vehicle dynamic analysis", *Vehicle System
-   Dynamics* 12 (1983) 79-83.
-.. [5] B. C. Carlson, "Numerical computation of real or complex elliptic
+.. [2] B. C. Carlson, "Numerical computation of real or complex elliptic
    integrals", *Numerical Algorithms* 10 (1995) 13-26 (R_F, R_D used for
    K and K - E without cancellation).
+.. [3] E. A. H. Vollebregt, CONTACT (Apache-2.0), ``src/m_hertz.f90``,
+   subroutine ``hzcalc3d``.
 """
 
 from __future__ import annotations
