@@ -126,7 +126,7 @@ def test_checker_catches_references_outside_the_repository():
 
 def test_checker_accepts_files_urls_modules_and_units():
     text = ("docs/model.md §3, railcorr/tables/paper_targets.csv, model.md, "
-            "README.md, railcorr/track.py, railcorr.params and "
+            "README.md, railcorr/track/model.py, railcorr.params and "
             "railcorr.roughness.patch_filter, https://github.com/a/b/x.md, "
             "speeds in m/s, stiffness in N/m, kg/(N m), 1/3-octave bands, "
             "outputs under reproduction/cache/x.csv, /usr/bin/chromedriver.")

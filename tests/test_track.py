@@ -259,12 +259,16 @@ def test_modes_mass_normalised_and_complete():
 
 
 def test_modes_by_spectrum_slicing_agree_with_dense():
+    # an internal check: the spectrum slicing that modes() uses for large
+    # models, forced here onto a small one by max_per_slice
+    from railcorr.track.model import _count_below, _sliced_eigsh
+
     m = track.build(small(n_bays=10))
     w2 = (2 * np.pi * 2500.0) ** 2
-    count = track._count_below(m, w2)               # Sturm check
+    count = _count_below(m, w2)                     # Sturm check
     dense = scipy.linalg.eigh(m.K.toarray(), m.M.toarray(), eigvals_only=True)
     assert count == int(np.sum(dense <= w2))
-    vals, vecs = track._sliced_eigsh(m, 2500.0, count, max_per_slice=8)
+    vals, vecs = _sliced_eigsh(m, 2500.0, count, max_per_slice=8)
     np.testing.assert_allclose(np.sort(vals), dense[:count], rtol=1e-8)
     vecs = vecs / np.sqrt(np.einsum("ij,ij->j", vecs, m.M @ vecs))
     G = vecs.T @ m.M @ vecs                          # across slices too

@@ -1,0 +1,25 @@
+"""Finite-element model of the discretely supported track (paper Sect. 4).
+
+Files
+-----
+model
+    The assembled FE model: geometry, assembly, :func:`build`, frequency
+    response through :mod:`railcorr._banded`.
+"""
+
+from railcorr.track.model import (
+    Modes, Position, RESONANCE_WINDOWS, Resonances, TrackModel, build,
+    convergence_table, element_matrices, mobility, modes, paper_comparison,
+    pinned_pinned_frequency, receptance, replace_parameter,
+    resonance_sensitivity, resonance_table, resonances, shape_functions,
+    transfer_receptance,
+)
+
+__all__ = [
+    "TrackModel", "Resonances", "Modes", "RESONANCE_WINDOWS",
+    "build", "receptance", "mobility", "transfer_receptance",
+    "resonances", "modes", "pinned_pinned_frequency",
+    "shape_functions", "element_matrices", "replace_parameter",
+    "resonance_table", "convergence_table", "resonance_sensitivity",
+    "paper_comparison", "Position",
+]
