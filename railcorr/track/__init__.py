@@ -1,18 +1,11 @@
-"""Finite-element model of the discretely supported track (paper Sect. 4).
+"""Finite-element model of the discretely supported track (paper Sect. 4)."""
 
-Files
------
-model
-    The assembled FE model: geometry, assembly, :func:`build`, frequency
-    response through :mod:`railcorr._banded`.
-"""
-
+from railcorr.track.elements import element_matrices, shape_functions
 from railcorr.track.model import (
     Modes, Position, RESONANCE_WINDOWS, Resonances, TrackModel, build,
-    convergence_table, element_matrices, mobility, modes, paper_comparison,
+    convergence_table, mobility, modes, paper_comparison,
     pinned_pinned_frequency, receptance, replace_parameter,
-    resonance_sensitivity, resonance_table, resonances, shape_functions,
-    transfer_receptance,
+    resonance_sensitivity, resonance_table, resonances, transfer_receptance,
 )
 
 __all__ = [
