@@ -3,10 +3,10 @@
 from railcorr.track.elements import element_matrices, shape_functions
 from railcorr.track.model import (
     Modes, Position, RESONANCE_WINDOWS, Resonances, TrackModel, build,
-    convergence_table, mobility, modes, paper_comparison,
-    pinned_pinned_frequency, receptance, replace_parameter,
-    resonance_sensitivity, resonance_table, resonances, transfer_receptance,
+    convergence_table, modes, paper_comparison, pinned_pinned_frequency,
+    replace_parameter, resonance_sensitivity, resonance_table, resonances,
 )
+from railcorr.track.response import mobility, receptance, transfer_receptance
 
 __all__ = [
     "TrackModel", "Resonances", "Modes", "RESONANCE_WINDOWS",
