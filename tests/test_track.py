@@ -261,7 +261,7 @@ def test_modes_mass_normalised_and_complete():
 def test_modes_by_spectrum_slicing_agree_with_dense():
     # an internal check: the spectrum slicing that modes() uses for large
     # models, forced here onto a small one by max_per_slice
-    from railcorr.track.model import _count_below, _sliced_eigsh
+    from railcorr.track.eigenmodes import _count_below, _sliced_eigsh
 
     m = track.build(small(n_bays=10))
     w2 = (2 * np.pi * 2500.0) ** 2

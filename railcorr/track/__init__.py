@@ -2,11 +2,12 @@
 
 from railcorr.track.elements import element_matrices, shape_functions
 from railcorr.track.model import (
-    Modes, Position, RESONANCE_WINDOWS, Resonances, TrackModel, build,
-    convergence_table, modes, paper_comparison, pinned_pinned_frequency,
+    Position, RESONANCE_WINDOWS, Resonances, TrackModel, build,
+    convergence_table, paper_comparison, pinned_pinned_frequency,
     replace_parameter, resonance_sensitivity, resonance_table, resonances,
 )
 from railcorr.track.response import mobility, receptance, transfer_receptance
+from railcorr.track.eigenmodes import Modes, modes
 
 __all__ = [
     "TrackModel", "Resonances", "Modes", "RESONANCE_WINDOWS",
