@@ -3,11 +3,14 @@
 from railcorr.track.elements import element_matrices, shape_functions
 from railcorr.track.model import (
     Position, RESONANCE_WINDOWS, Resonances, TrackModel, build,
-    convergence_table, paper_comparison, pinned_pinned_frequency,
-    replace_parameter, resonance_sensitivity, resonance_table, resonances,
+    pinned_pinned_frequency, resonances,
 )
 from railcorr.track.response import mobility, receptance, transfer_receptance
 from railcorr.track.eigenmodes import Modes, modes
+from railcorr.track.tables import (
+    convergence_table, paper_comparison, replace_parameter,
+    resonance_sensitivity, resonance_table,
+)
 
 __all__ = [
     "TrackModel", "Resonances", "Modes", "RESONANCE_WINDOWS",
