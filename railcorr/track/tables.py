@@ -16,9 +16,10 @@ import math
 from typing import Sequence
 
 from railcorr.params import Track
-from railcorr.track.model import (
-    RESONANCE_WINDOWS, Resonances, build, resonances,
+from railcorr.track.frequencies import (
+    RESONANCE_WINDOWS, Resonances, resonances,
 )
+from railcorr.track.model import build
 
 
 def replace_parameter(track: Track, path: str, value: float) -> Track:
