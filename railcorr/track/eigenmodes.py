@@ -3,8 +3,8 @@
 :func:`modes` solves ``K phi = omega^2 M phi`` of the FE model
 (:func:`railcorr.track.model.build`) below a frequency: the modes are
 counted by a Sturm sequence check, found slice by slice with shift-invert
-Lanczos and mass-normalised.  :mod:`railcorr.passage` integrates a wheelset
-passage in this modal basis.
+Lanczos and mass-normalised.  :mod:`railcorr.passage` reduces the track to
+these modes for the time-domain passage.
 """
 
 from __future__ import annotations
