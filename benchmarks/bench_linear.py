@@ -30,7 +30,8 @@ import _timing  # benchmarks/_timing.py
 def best_of(fn, repeat: int, clear: bool = False) -> float:
     """Shortest wall-clock time of ``repeat`` calls, s (``clear``: cold,
     the linear model's receptance memo emptied before each call)."""
-    return _timing.best_of(fn, repeat, before=lin._MEMO.clear if clear else None)
+    return _timing.best_of(fn, repeat, before=lin.clear_receptance_memo if clear
+                           else None)
 
 
 def main(argv=None) -> int:
@@ -75,7 +76,7 @@ def main(argv=None) -> int:
         for k in pads}
     speeds = np.linspace(60.0, 200.0, 10)
     t0 = time.perf_counter()
-    lin._MEMO.clear()
+    lin.clear_receptance_memo()
     table = lin.sweep(designs, params.PASSENGER_TRAFFIC, speeds)
     rows.append((f"sweep: 10 pads x 10 speeds = 100 designs, cold "
                  f"({len(table)} rows)", time.perf_counter() - t0))

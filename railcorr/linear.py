@@ -210,7 +210,8 @@ __all__ = ["Receptances", "OperatingPoint", "receptances", "operating_point",
            "wear_transfer", "transfer_by_position", "band_transfer",
            "wear_spectrum", "transfer_terms", "growth_rate", "sweep",
            "time_domain_transfer", "compare_time_domain", "read_comparison",
-           "PAPER_CASES", "COMPARISON_NAME", "FULL_COMPARISON"]
+           "PAPER_CASES", "COMPARISON_NAME", "FULL_COMPARISON",
+           "clear_receptance_memo"]
 
 # --------------------------------------------------------------------------
 # Track receptances at the wheel, several positions across a bay
@@ -373,6 +374,15 @@ def _receptances_at(track, freqs, n_positions):
     while len(_MEMO) > _MEMO_SIZE:
         _MEMO.popitem(last=False)
     return out
+
+
+def clear_receptance_memo() -> None:
+    """Forget the memoised receptances (the next request computes afresh).
+
+    For timing a new track or speed (``benchmarks/bench_linear.py``) and for
+    freeing memory; results do not change.
+    """
+    _MEMO.clear()
 
 
 # --------------------------------------------------------------------------

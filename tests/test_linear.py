@@ -76,6 +76,9 @@ def test_receptances_are_memoised_per_track_and_frequencies():
     assert a.ww.shape == (2, 2, 4)
     direct = lin.receptances(TRACK, f.ravel(), 4)
     assert np.array_equal(a.pp.reshape(4, 4), direct.pp)
+    lin.clear_receptance_memo()
+    b = lin._receptances_at(TRACK, f, 4)
+    assert b is not a and np.array_equal(b.pp, a.pp)
 
 
 def test_in_element_flexibility_is_zero_at_nodes_and_positive_inside():
