@@ -21,6 +21,8 @@ import pytest
 
 from railcorr import contact as hz
 from railcorr import linear as lin
+from railcorr.linear.transfer import (  # internals checked directly
+    _band_nodes, _receptances_at, _solve, _solve_harmonic)
 from railcorr import params, passage
 from railcorr import roughness as rough
 from railcorr import track as trk
@@ -71,13 +73,13 @@ def test_rotation_receptances_reciprocal_and_equal_to_a_full_solve():
 
 def test_receptances_are_memoised_per_track_and_frequencies():
     f = np.array([[300.0, 900.0], [1100.0, 2500.0]])
-    a = lin._receptances_at(TRACK, f, 4)
-    assert lin._receptances_at(TRACK, f.copy(), 4) is a
+    a = _receptances_at(TRACK, f, 4)
+    assert _receptances_at(TRACK, f.copy(), 4) is a
     assert a.ww.shape == (2, 2, 4)
     direct = lin.receptances(TRACK, f.ravel(), 4)
     assert np.array_equal(a.pp.reshape(4, 4), direct.pp)
     lin.clear_receptance_memo()
-    b = lin._receptances_at(TRACK, f, 4)
+    b = _receptances_at(TRACK, f, 4)
     assert b is not a and np.array_equal(b.pp, a.pp)
 
 
@@ -144,8 +146,8 @@ def test_rigid_track_closed_form():
     k = 2 * np.pi / wl
     op = lin.operating_point(PAX)
     nm = passage.Numerics(averaging_window=1e-5, wear_offset="none")
-    sol = lin._solve(k, v, _zero_receptances(k.size), TRACK, PAX, op, nm,
-                     params.WEAR, params.CONTACT)
+    sol = _solve(k, v, _zero_receptances(k.size), TRACK, PAX, op, nm,
+                 params.WEAR, params.CONTACT)
     om = k * v
     m, J, R = PAX.wheel_mass, PAX.wheel_inertia, PAX.wheel_radius
     H = 3 * (np.sin(k * op.a) - k * op.a * np.cos(k * op.a)) / (k * op.a) ** 3
@@ -321,7 +323,7 @@ def test_growth_first_order_is_minus_re_w():
     traffic = dataclasses.replace(params.PASSENGER_TRAFFIC,
                                   passages_per_year=10.0)
     g = lin.growth_rate(TRACK, traffic, n_positions=8, n_points=4)
-    k = lin._band_nodes(g.index.to_numpy(), 4)
+    k = _band_nodes(g.index.to_numpy(), 4)
     W = lin.wear_transfer(TRACK, PAX, 130, n_positions=8,
                           wavelengths_m=(2 * np.pi / k).ravel())["transfer"]
     re = W.to_numpy().real.reshape(k.shape).mean(axis=1)
@@ -355,17 +357,17 @@ def test_harmonic_balance_without_sidebands_sees_the_bay_mean_track():
     k = 2 * np.pi / np.array([0.08, 0.0316, 0.02])
     op = lin.operating_point(PAX)
     nm = passage.Numerics()
-    W0, kl = lin._solve_harmonic(k, v, TRACK, PAX, op, nm, params.WEAR,
-                                 params.CONTACT, 0, 16)
-    rec = lin._receptances_at(TRACK, k * v / (2 * np.pi), 16)
+    W0, kl = _solve_harmonic(k, v, TRACK, PAX, op, nm, params.WEAR,
+                             params.CONTACT, 0, 16)
+    rec = _receptances_at(TRACK, k * v / (2 * np.pi), 16)
     mean = lin.Receptances(
         freqs_hz=rec.freqs_hz, positions_m=rec.positions_m[:1],
         x_m=rec.x_m[:1], ww=(rec.ww + rec.g_el).mean(axis=1, keepdims=True),
         wp=rec.wp.mean(axis=1, keepdims=True),
         pw=rec.pw.mean(axis=1, keepdims=True),
         pp=rec.pp.mean(axis=1, keepdims=True), g_el=np.zeros(1))
-    W = lin._solve(k, v, mean, TRACK, PAX, op, nm, params.WEAR,
-                   params.CONTACT)["W"]
+    W = _solve(k, v, mean, TRACK, PAX, op, nm, params.WEAR,
+               params.CONTACT)["W"]
     assert np.allclose(W0, W, rtol=1e-10)
     assert np.allclose(kl[:, 0], k)
 

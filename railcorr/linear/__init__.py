@@ -1,0 +1,22 @@
+"""Linear frequency-domain growth-rate model (Frederick; Hempelmann & Knothe).
+
+Files, one job each:
+
+- :mod:`railcorr.linear.transfer` -- the linearised equations (its module
+  docstring derives them) and everything built on them, being split up.
+"""
+
+from railcorr.linear.transfer import (
+    COMPARISON_NAME, FULL_COMPARISON, PAPER_CASES, OperatingPoint,
+    Receptances, band_transfer, bay_positions, clear_receptance_memo,
+    compare_time_domain, fixed_load_check, growth_rate, operating_point,
+    read_comparison, receptances, sweep, time_domain_transfer,
+    transfer_by_position, transfer_terms, wear_spectrum, wear_transfer)
+
+__all__ = ["Receptances", "OperatingPoint", "receptances", "operating_point",
+           "bay_positions", "fixed_load_check",
+           "wear_transfer", "transfer_by_position", "band_transfer",
+           "wear_spectrum", "transfer_terms", "growth_rate", "sweep",
+           "time_domain_transfer", "compare_time_domain", "read_comparison",
+           "PAPER_CASES", "COMPARISON_NAME", "FULL_COMPARISON",
+           "clear_receptance_memo"]
