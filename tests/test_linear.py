@@ -21,8 +21,9 @@ import pytest
 
 from railcorr import contact as hz
 from railcorr import linear as lin
-from railcorr.linear.transfer import (  # internals checked directly
-    _band_nodes, _receptances_at, _solve, _solve_harmonic)
+# internals checked directly: the memo, the solvers, the band nodes
+from railcorr.linear.receptance import _receptances_at
+from railcorr.linear.transfer import _band_nodes, _solve, _solve_harmonic
 from railcorr import params, passage
 from railcorr import roughness as rough
 from railcorr import track as trk

@@ -2,15 +2,18 @@
 
 Files, one job each:
 
+- :mod:`railcorr.linear.receptance` -- the track's receptances at load
+  positions across a sleeper bay, memoised.
 - :mod:`railcorr.linear.transfer` -- the linearised equations (its module
   docstring derives them) and everything built on them, being split up.
 """
 
+from railcorr.linear.receptance import (Receptances, bay_positions,
+                                        clear_receptance_memo, receptances)
 from railcorr.linear.transfer import (
     COMPARISON_NAME, FULL_COMPARISON, PAPER_CASES, OperatingPoint,
-    Receptances, band_transfer, bay_positions, clear_receptance_memo,
-    compare_time_domain, fixed_load_check, growth_rate, operating_point,
-    read_comparison, receptances, sweep, time_domain_transfer,
+    band_transfer, compare_time_domain, fixed_load_check, growth_rate,
+    operating_point, read_comparison, sweep, time_domain_transfer,
     transfer_by_position, transfer_terms, wear_spectrum, wear_transfer)
 
 __all__ = ["Receptances", "OperatingPoint", "receptances", "operating_point",
