@@ -4,17 +4,20 @@ Files, one job each:
 
 - :mod:`railcorr.linear.receptance` -- the track's receptances at load
   positions across a sleeper bay, memoised.
+- :mod:`railcorr.linear.operating` -- the operating point (the passage's
+  start state) and the contact's derivatives about it.
 - :mod:`railcorr.linear.transfer` -- the linearised equations (its module
   docstring derives them) and everything built on them, being split up.
 """
 
+from railcorr.linear.operating import OperatingPoint, operating_point
 from railcorr.linear.receptance import (Receptances, bay_positions,
                                         clear_receptance_memo, receptances)
 from railcorr.linear.transfer import (
-    COMPARISON_NAME, FULL_COMPARISON, PAPER_CASES, OperatingPoint,
-    band_transfer, compare_time_domain, fixed_load_check, growth_rate,
-    operating_point, read_comparison, sweep, time_domain_transfer,
-    transfer_by_position, transfer_terms, wear_spectrum, wear_transfer)
+    COMPARISON_NAME, FULL_COMPARISON, PAPER_CASES, band_transfer,
+    compare_time_domain, fixed_load_check, growth_rate, read_comparison,
+    sweep, time_domain_transfer, transfer_by_position, transfer_terms,
+    wear_spectrum, wear_transfer)
 
 __all__ = ["Receptances", "OperatingPoint", "receptances", "operating_point",
            "bay_positions", "fixed_load_check",
