@@ -8,16 +8,19 @@ Files, one job each:
   start state) and the contact's derivatives about it.
 - :mod:`railcorr.linear.transfer` -- the linearised equations (its module
   docstring derives them) and everything built on them, being split up.
+- :mod:`railcorr.linear.growth` -- the growth of a roughness spectrum under
+  a traffic over a growth step, and sweeps of it over designs and speeds.
 - :mod:`railcorr.linear.validation` -- the linear model against the
   time-domain passage on the same profiles, and the stored comparison.
 """
 
+from railcorr.linear.growth import growth_rate, sweep
 from railcorr.linear.operating import OperatingPoint, operating_point
 from railcorr.linear.receptance import (Receptances, bay_positions,
                                         clear_receptance_memo, receptances)
-from railcorr.linear.transfer import (band_transfer, growth_rate, sweep,
-                                      transfer_by_position, transfer_terms,
-                                      wear_spectrum, wear_transfer)
+from railcorr.linear.transfer import (band_transfer, transfer_by_position,
+                                      transfer_terms, wear_spectrum,
+                                      wear_transfer)
 from railcorr.linear.validation import (COMPARISON_NAME, FULL_COMPARISON,
                                         PAPER_CASES, compare_time_domain,
                                         fixed_load_check, read_comparison,

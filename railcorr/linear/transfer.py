@@ -171,9 +171,7 @@ References
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from typing import Mapping
 
 import numpy as np
 import pandas as pd
@@ -184,11 +182,11 @@ from railcorr import roughness as rough
 from railcorr import wear as wr
 from railcorr.linear.operating import operating_point
 from railcorr.linear.receptance import _check_positions, _receptances_at
-from railcorr.params import (CONTACT, WEAR, Contact, Track, Traffic, Wear,
-                             Wheelset, kmh)
+from railcorr.params import (CONTACT, WEAR, Contact, Track, Wear, Wheelset,
+                             kmh)
 
 __all__ = ["wear_transfer", "transfer_by_position", "band_transfer",
-           "wear_spectrum", "transfer_terms", "growth_rate", "sweep"]
+           "wear_spectrum", "transfer_terms"]
 
 # --------------------------------------------------------------------------
 # The transfer
@@ -780,212 +778,3 @@ def wear_spectrum(track: Track, wheelset: Wheelset, speed_kmh: float, *,
     }, index=pd.Index(centres, name="wavelength_m"))
     out["transfer_db"] = out["wear_db"] - out["roughness_db"]
     return out
-
-
-# --------------------------------------------------------------------------
-# Growth of a spectrum
-# --------------------------------------------------------------------------
-
-def _traffic_list(traffic):
-    if isinstance(traffic, Traffic):
-        traffic = [traffic]
-    try:
-        traffic = list(traffic)
-    except TypeError:
-        traffic = []
-    if not traffic or not all(isinstance(t, Traffic) for t in traffic):
-        raise ValueError("traffic must be a railcorr.params.Traffic or a "
-                         "non-empty list of them")
-    return traffic
-
-
-def _check_years(years) -> float:
-    return float(checks.number("years", years, 0, 100, lo_open=True,
-                               unit="years"))
-
-
-def growth_rate(track: Track, traffic, *, initial: pd.Series | None = None,
-                years: float = 1.0, contact: Contact = CONTACT,
-                wear: Wear = WEAR, traction_force: float | None = None,
-                n_positions: int = 16,
-                numerics: psg.Numerics = psg.Numerics(),
-                n_points: int = 20,
-                harmonics: int | None = None) -> pd.DataFrame:
-    """Band growth of a roughness spectrum under a traffic, linear model.
-
-    One growth step of ``years`` (as :func:`railcorr.growth.grow` with
-    ``n_steps=1``): the rail is lowered by the wear of every passage of
-    every class, ``r -> r - years sum_i n_i Delta r_i``, so the roughness
-    component at wavenumber ``k`` becomes
-
-    .. math::
-
-        G(k, x)\\,\\hat r, \\qquad
-        G(k, x) = 1 - \\text{years}\\sum_i n_i\\, W_i(k, x),
-
-    ``n_i`` the passages per year and ``W_i`` the wear transfer
-    (:func:`wear_transfer`) of traffic class ``i`` at its speed, ``x`` the
-    position in the bay.  The bay mean ``G_0 = 1 - years sum n_i W_bar_i``
-    multiplies the component in place; the bay harmonics ``G_m``
-    (``m != 0``) add wear at ``k + 2 pi m / s`` that is incoherent with the
-    roughness there.  The band's mean square after the step is
-
-    .. math::
-
-        \\overline{r^2}_b' = \\sum_{k \\in b} |G_0(k)|^2 P(k)
-        + \\sum_{k,\\, m \\ne 0:\\ k + 2\\pi m/s \\in b} |G_m(k)|^2 P(k),
-
-    ``P(k)`` the roughness power at the band nodes (flat over each band),
-    and the growth ``10 log10(r^2_b' / r^2_b)``.  To first order in ``n W``
-    only ``G_0`` counts, ``-20 log10(e) n Re W_bar``: growth where
-    ``Re W_bar < 0``; on the Silent Track the sideband term, second order
-    in ``n W`` but with ``|W| >> |W_bar|``, dominates a year of traffic.
-
-    Parameters
-    ----------
-    track : railcorr.params.Track
-    traffic : railcorr.params.Traffic or list of Traffic
-    initial : pandas.Series, optional
-        Band spectrum (dB re 1 um, indexed by band centre);
-        default :func:`railcorr.roughness.initial_spectrum`.
-    years : float, year
-        (0, 100].
-    contact, wear, traction_force, numerics
-        As :func:`wear_transfer` (``traction_force`` overrides every
-        class's).
-    n_positions, n_points, harmonics
-        As :func:`wear_spectrum`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Indexed by band centre (m), columns ``nominal_mm``, ``initial_db``,
-        ``after_db`` (dB re 1 um), ``growth_db_per_year`` (the growth of
-        the formula above over ``years``), ``growth_coherent_db_per_year``
-        (``|G_0|^2`` alone, the first-order growth), and
-        ``growth_min_db_per_year``, ``growth_max_db_per_year`` (band mean
-        of ``|G(k, x_p)|^2`` at the positions that give the least and the
-        most: the range across the bay, as if every wheel met the track as
-        it is there).
-    """
-    traffic = _traffic_list(traffic)
-    years = _check_years(years)
-    n_points = _check_points(n_points)
-    n_positions = _check_positions(n_positions)
-    harmonics = _check_harmonics(harmonics)
-    spec, centres = _spectrum_arg(initial, "initial")
-    power = 10 ** (spec.to_numpy(dtype=float) / 10)
-    k = _band_nodes(centres, n_points).ravel()
-    T = None
-    T_pos = 0.0
-    s_bay = track.sleeper.spacing
-    for t in traffic:
-        speed, n_positions, numerics_, op = _case(
-            track, t.wheelset, t.speed_kmh, contact, wear, traction_force,
-            n_positions, numerics)
-        sol, _ = _transfer_at(track, t.wheelset, speed, k, op, contact, wear,
-                              n_positions, numerics_)
-        if harmonics is None:
-            Tm, m = _frozen_harmonics(sol["W"])
-            kl = k[:, None] + 2 * np.pi * m[None, :] / s_bay
-            own = m == 0
-        else:
-            Tm, kl = _solve_harmonic(k, speed, track, t.wheelset, op,
-                                     numerics_, wear, contact, harmonics,
-                                     n_positions)
-            own = np.arange(-harmonics, harmonics + 1) == 0
-        scale = years * t.passages_per_year
-        T = scale * Tm if T is None else T + scale * Tm
-        T_pos = T_pos + scale * sol["W"]
-    G = -T
-    G[:, own] += 1.0
-    after = _band_power(G, kl, centres, power, n_points)
-    rows = np.repeat(np.arange(centres.size), n_points)
-    per_node = np.repeat(power, n_points) / n_points
-    coherent = np.bincount(rows, weights=per_node * np.abs(G[:, own][:, 0])
-                           ** 2, minlength=centres.size)
-    g_pos = np.abs(1.0 - T_pos) ** 2                      # (node, pos)
-    per_pos = np.stack([np.bincount(rows, weights=per_node * g_pos[:, p],
-                                    minlength=centres.size)
-                        for p in range(g_pos.shape[1])], axis=1)
-    growth = _db(after / power)
-    return pd.DataFrame({
-        "nominal_mm": rough.nominal_mm(centres),
-        "initial_db": spec.to_numpy(dtype=float),
-        "after_db": spec.to_numpy(dtype=float) + growth,
-        "growth_db_per_year": growth / years,
-        "growth_coherent_db_per_year": _db(coherent / power) / years,
-        "growth_min_db_per_year": _db(per_pos.min(axis=1) / power) / years,
-        "growth_max_db_per_year": _db(per_pos.max(axis=1) / power) / years,
-    }, index=pd.Index(centres, name="wavelength_m"))
-
-
-def sweep(designs, traffic, speeds_kmh=None, *, years: float = 1.0,
-          initial: pd.Series | None = None, contact: Contact = CONTACT,
-          wear: Wear = WEAR, traction_force: float | None = None,
-          n_positions: int = 16, numerics: psg.Numerics = psg.Numerics(),
-          n_points: int = 20) -> pd.DataFrame:
-    """Growth rates for many track designs and speeds, as one tidy table.
-
-    Parameters
-    ----------
-    designs : mapping of str to Track, or sequence of Track
-        The track variants (e.g. ``dataclasses.replace`` of
-        :data:`railcorr.params.SILENT_TRACK`); a sequence is labelled by
-        position.
-    traffic : railcorr.params.Traffic or list of Traffic
-        The traffic; with ``speeds_kmh`` every class runs at each speed in
-        turn (its passages unchanged).
-    speeds_kmh : sequence of float, km/h, optional
-        Default: each class's own speed.
-    years, initial, contact, wear, traction_force, n_positions, numerics,
-    n_points
-        As :func:`growth_rate`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per (design, speed, band): columns ``design``,
-        ``speed_kmh``, ``wavelength_m``, ``nominal_mm``,
-        ``growth_db_per_year``, ``growth_coherent_db_per_year``,
-        ``growth_min_db_per_year``, ``growth_max_db_per_year``.
-
-    Notes
-    -----
-    Each new track costs one receptance computation (about 0.1-0.3 s for
-    the 50-bay model, cached per track); each (track, speed) after that a
-    few milliseconds (``benchmarks/bench_linear.py``).
-    """
-    if isinstance(designs, Mapping):
-        items = list(designs.items())
-    elif isinstance(designs, Track):
-        items = [(0, designs)]
-    else:
-        try:
-            items = list(enumerate(designs))
-        except TypeError:
-            items = []
-    if not items or not all(isinstance(d, Track) for _, d in items):
-        raise ValueError("designs must be a non-empty mapping or sequence of "
-                         "railcorr.params.Track")
-    traffic = _traffic_list(traffic)
-    if speeds_kmh is None:
-        speed_sets = [(None, traffic)]
-    else:
-        speeds = [_check_speed(s) for s in np.atleast_1d(speeds_kmh)]
-        speed_sets = [(s * 3.6, [dataclasses.replace(t, speed=s)
-                                 for t in traffic]) for s in speeds]
-    frames = []
-    for label, design in items:
-        for speed_kmh, tr in speed_sets:
-            g = growth_rate(design, tr, initial=initial, years=years,
-                            contact=contact, wear=wear,
-                            traction_force=traction_force,
-                            n_positions=n_positions, numerics=numerics,
-                            n_points=n_points)
-            g = g.drop(columns=["initial_db", "after_db"]).reset_index()
-            g.insert(0, "speed_kmh", float(round(
-                speed_kmh if speed_kmh is not None else tr[0].speed_kmh, 9)))
-            g.insert(0, "design", label)
-            frames.append(g)
-    return pd.concat(frames, ignore_index=True)
