@@ -23,7 +23,8 @@ from railcorr import contact as hz
 from railcorr import linear as lin
 # internals checked directly: the memo, the solvers, the band nodes
 from railcorr.linear.receptance import _receptances_at
-from railcorr.linear.transfer import _band_nodes, _solve, _solve_harmonic
+from railcorr.linear.spectra import _band_nodes
+from railcorr.linear.transfer import _solve, _solve_harmonic
 from railcorr import params, passage
 from railcorr import roughness as rough
 from railcorr import track as trk

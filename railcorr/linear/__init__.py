@@ -8,6 +8,8 @@ Files, one job each:
   start state) and the contact's derivatives about it.
 - :mod:`railcorr.linear.transfer` -- the linearised equations (its module
   docstring derives them) and everything built on them, being split up.
+- :mod:`railcorr.linear.spectra` -- the transfer over 1/3-octave bands and
+  the wear spectrum of a roughness, each sideband in the band it lands in.
 - :mod:`railcorr.linear.growth` -- the growth of a roughness spectrum under
   a traffic over a growth step, and sweeps of it over designs and speeds.
 - :mod:`railcorr.linear.validation` -- the linear model against the
@@ -18,8 +20,8 @@ from railcorr.linear.growth import growth_rate, sweep
 from railcorr.linear.operating import OperatingPoint, operating_point
 from railcorr.linear.receptance import (Receptances, bay_positions,
                                         clear_receptance_memo, receptances)
-from railcorr.linear.transfer import (band_transfer, transfer_by_position,
-                                      transfer_terms, wear_spectrum,
+from railcorr.linear.spectra import band_transfer, wear_spectrum
+from railcorr.linear.transfer import (transfer_by_position, transfer_terms,
                                       wear_transfer)
 from railcorr.linear.validation import (COMPARISON_NAME, FULL_COMPARISON,
                                         PAPER_CASES, compare_time_domain,

@@ -26,11 +26,11 @@ from railcorr import checks
 from railcorr import passage as psg
 from railcorr import roughness as rough
 from railcorr.linear.receptance import _check_positions
-from railcorr.linear.transfer import (_band_nodes, _band_power, _case,
-                                      _check_harmonics, _check_points,
-                                      _check_speed, _db, _frozen_harmonics,
-                                      _solve_harmonic, _spectrum_arg,
-                                      _transfer_at)
+from railcorr.linear.spectra import (_band_nodes, _band_power,
+                                     _check_points, _frozen_harmonics,
+                                     _spectrum_arg)
+from railcorr.linear.transfer import (_case, _check_harmonics, _check_speed,
+                                      _db, _solve_harmonic, _transfer_at)
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
 
 __all__ = ["growth_rate", "sweep"]

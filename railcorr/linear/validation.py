@@ -45,9 +45,10 @@ from railcorr import passage as psg
 from railcorr import roughness as rough
 from railcorr import track as trk
 from railcorr.linear.receptance import bay_positions
+from railcorr.linear.spectra import _field_harmonics
 from railcorr.linear.transfer import (_case, _check_harmonics,
-                                      _check_wavelengths, _field_harmonics,
-                                      _transfer_at, transfer_by_position)
+                                      _check_wavelengths, _transfer_at,
+                                      transfer_by_position)
 from railcorr.params import CONTACT, WEAR, Contact, Track, Wear, Wheelset
 
 __all__ = ["time_domain_transfer", "fixed_load_check", "compare_time_domain",
