@@ -30,8 +30,8 @@ import _timing  # benchmarks/_timing.py
 def best_of(fn, repeat: int, clear: bool = False) -> float:
     """Shortest wall-clock time of ``repeat`` calls, s (``clear``: cold,
     the linear model's receptance memo emptied before each call)."""
-    return _timing.best_of(fn, repeat, before=lin.clear_receptance_memo if clear
-                           else None)
+    return _timing.best_of(
+        fn, repeat, before=lin.clear_receptance_memo if clear else None)
 
 
 def main(argv=None) -> int:

@@ -1,13 +1,17 @@
 """Linear frequency-domain growth-rate model (Frederick; Hempelmann & Knothe).
 
-Files, one job each:
+The time-domain passage linearised about the static, steady-creep state:
+the wear of one passage per unit roughness amplitude, wavelength by
+wavelength and position by position across a sleeper bay, in closed form.
+The equations are derived in the docstring of
+:mod:`railcorr.linear.transfer`.  Files, one job each:
 
 - :mod:`railcorr.linear.receptance` -- the track's receptances at load
   positions across a sleeper bay, memoised.
 - :mod:`railcorr.linear.operating` -- the operating point (the passage's
   start state) and the contact's derivatives about it.
-- :mod:`railcorr.linear.transfer` -- the linearised equations (its module
-  docstring derives them) and everything built on them, being split up.
+- :mod:`railcorr.linear.transfer` -- the linearised equations and their
+  solution (frozen positions and harmonic balance): the wear transfer.
 - :mod:`railcorr.linear.spectra` -- the transfer over 1/3-octave bands and
   the wear spectrum of a roughness, each sideband in the band it lands in.
 - :mod:`railcorr.linear.growth` -- the growth of a roughness spectrum under

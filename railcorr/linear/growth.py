@@ -74,11 +74,12 @@ def growth_rate(track: Track, traffic, *, initial: pd.Series | None = None,
         G(k, x) = 1 - \\text{years}\\sum_i n_i\\, W_i(k, x),
 
     ``n_i`` the passages per year and ``W_i`` the wear transfer
-    (:func:`wear_transfer`) of traffic class ``i`` at its speed, ``x`` the
-    position in the bay.  The bay mean ``G_0 = 1 - years sum n_i W_bar_i``
-    multiplies the component in place; the bay harmonics ``G_m``
-    (``m != 0``) add wear at ``k + 2 pi m / s`` that is incoherent with the
-    roughness there.  The band's mean square after the step is
+    (:func:`~railcorr.linear.wear_transfer`) of traffic class ``i`` at its
+    speed, ``x`` the position in the bay.  The bay mean
+    ``G_0 = 1 - years sum n_i W_bar_i`` multiplies the component in place;
+    the bay harmonics ``G_m`` (``m != 0``) add wear at ``k + 2 pi m / s``
+    that is incoherent with the roughness there.  The band's mean square
+    after the step is
 
     .. math::
 
@@ -101,10 +102,10 @@ def growth_rate(track: Track, traffic, *, initial: pd.Series | None = None,
     years : float, year
         (0, 100].
     contact, wear, traction_force, numerics
-        As :func:`wear_transfer` (``traction_force`` overrides every
-        class's).
+        As :func:`~railcorr.linear.wear_transfer` (``traction_force`` overrides
+        every class's).
     n_positions, n_points, harmonics
-        As :func:`wear_spectrum`.
+        As :func:`~railcorr.linear.wear_spectrum`.
 
     Returns
     -------

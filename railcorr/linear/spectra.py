@@ -173,11 +173,12 @@ def wear_spectrum(track: Track, wheelset: Wheelset, speed_kmh: float, *,
 
     The linear model's prediction of the band levels of the wear that the
     roughness causes (the time domain's wear minus the smooth rail's,
-    :func:`time_domain_transfer`).  The bay variation of ``W(k, x)`` moves
-    wear from ``k`` to the sidebands ``k + 2 pi m / s``: each harmonic is
-    put in the band that holds its wavenumber, weighted by the roughness of
-    the band it comes from (near a strong band, and where bands are narrow
-    in wavenumber -- the long waves -- the neighbours' sidebands count).
+    :func:`~railcorr.linear.time_domain_transfer`).  The bay variation of
+    ``W(k, x)`` moves wear from ``k`` to the sidebands ``k + 2 pi m / s``: each
+    harmonic is put in the band that holds its wavenumber, weighted by the
+    roughness of the band it comes from (near a strong band, and where bands
+    are narrow in wavenumber -- the long waves -- the neighbours' sidebands
+    count).
 
     Parameters
     ----------
@@ -192,10 +193,10 @@ def wear_spectrum(track: Track, wheelset: Wheelset, speed_kmh: float, *,
     harmonics : int, optional
         ``None`` (default): the frozen-position harmonics of ``W``.  An
         integer ``M``: the harmonic balance of the moving system
-        (:func:`_solve_harmonic`) with ``|l| <= M``, in which each sideband
-        sees the receptance at its own frequency ``omega + l 2 pi v / s``
-        -- better for the long waves at 80 km/h, worse near the
-        pinned-pinned frequency (notebook 06 shows both).
+        (:func:`railcorr.linear.transfer._solve_harmonic`) with ``|l| <= M``,
+        in which each sideband sees the receptance at its own frequency
+        ``omega + l 2 pi v / s`` -- better for the long waves at 80 km/h,
+        worse near the pinned-pinned frequency (notebook 06 shows both).
     Others as :func:`band_transfer`.
 
     Returns

@@ -1,4 +1,8 @@
-"""Linear frequency-domain growth-rate model (Frederick; Hempelmann & Knothe).
+"""The linearised equations and their solution: the wear transfer.
+
+The core of the linear frequency-domain growth-rate model (Frederick;
+Hempelmann & Knothe); this docstring derives the model for the whole of
+:mod:`railcorr.linear`.
 
 The time-domain model (:func:`railcorr.passage.simulate`) is the truth but
 costs seconds per case.  Linearised about the static, steady-creep state,
@@ -12,8 +16,8 @@ roughness ``r(x) = Re[r^ e^{ikx}]`` runs under it at the train speed ``v``
 roughness positive up, ``x`` in the direction of travel, creep force ``F`` of
 the rail on the wheel positive forward).
 
-Operating point (the passage's start state)
--------------------------------------------
+Operating point (the passage's start state, :mod:`railcorr.linear.operating`)
+-----------------------------------------------------------------------------
 ``N0 = P0`` (half the axle load), ``F0 = T/R`` (traction per wheel),
 ``a0 = alpha(kappa0) N0^{1/3}``, ``b0 = beta(kappa0) N0^{1/3}``,
 ``kappa0 = 1/R``, ``gamma0`` from :func:`railcorr.contact.creepage_from_force`,
@@ -135,9 +139,10 @@ changes sign across the bay, the u_s term of the creepage with it, and
 ``|W_bar|`` is some 40 dB below ``|W|``: the wear of a passage is almost all
 sidebands, which is why
 
-- band spectra (:func:`wear_spectrum`) put each harmonic in the band that
-  holds its wavenumber, weighted by the roughness it comes from, and
-- the growth of a band over a year (:func:`growth_rate`) is
+- band spectra (:func:`~railcorr.linear.wear_spectrum`) put each harmonic in
+  the band that holds its wavenumber, weighted by the roughness it comes from,
+  and
+- the growth of a band over a year (:func:`~railcorr.linear.growth_rate`) is
   ``|1 - n W_0|^2`` for the band's own content plus ``n^2 |W_m|^2`` of the
   sidebands that land in it -- second order in ``n W``, but dominant.
 

@@ -13,9 +13,9 @@ Evidence (notebook 06, tests/test_linear.py)
 --------------------------------------------
 - Wheel standing still: :func:`railcorr.passage.simulate` with
   ``fixed_load_x_m`` (the passage's moving-irregularity mode) gives the
-  transfer of :func:`transfer_by_position` within 0.05 dB and 0.1 degree
-  at 20-80 mm (0.3 dB next to the contact filter's zero at 10 mm), every
-  term and switch included.
+  transfer of :func:`~railcorr.linear.transfer_by_position` within 0.05 dB and
+  0.1 degree at 20-80 mm (0.3 dB next to the contact filter's zero at 10 mm),
+  every term and switch included.
 - Moving wheel, small roughness (the initial spectrum 40 dB down, 4
   profiles x 20 bays of the 50-bay model, the linear wear field computed
   for the same profiles): in the bands whose transfer is within 10 dB of
@@ -178,11 +178,12 @@ def time_domain_transfer(track: Track, wheelset: Wheelset,
     seeds : sequence of int
         Random phases of the profiles.
     n_positions, harmonics
-        Of the linear prediction, as :func:`wear_spectrum`.
+        Of the linear prediction, as :func:`~railcorr.linear.wear_spectrum`.
     fixed_load_x_m : float, m, optional
         Run the passage's moving-irregularity mode with the load at this
         model position, which must be one of the bay positions of
-        ``n_positions`` (compare with :func:`transfer_by_position`).
+        ``n_positions`` (compare with
+        :func:`~railcorr.linear.transfer_by_position`).
 
     Returns
     -------
@@ -241,10 +242,10 @@ def fixed_load_check(track: Track, wheelset: Wheelset, speed_kmh: float,
 
     The passage's moving-irregularity mode (:func:`railcorr.passage.simulate`
     with ``fixed_load_x_m`` at bay position ``position`` of
-    :func:`bay_positions`) over a sine of ``amplitude_m``: the complex
-    amplitude of the wear at the sine's wavenumber (least squares, with a
-    constant for the steady wear) over the roughness amplitude, next to
-    :func:`transfer_by_position` there.
+    :func:`~railcorr.linear.bay_positions`) over a sine of ``amplitude_m``: the
+    complex amplitude of the wear at the sine's wavenumber (least squares, with
+    a constant for the steady wear) over the roughness amplitude, next to
+    :func:`~railcorr.linear.transfer_by_position` there.
 
     Returns
     -------
