@@ -263,7 +263,7 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
     traffic = _check(traffic, n_realisations, n_steps, years)
     seed = _check_run(track, seed, executor, numerics, contact, wear)
     spectrum = rough.initial_spectrum() if initial is None else initial
-    rough._check_spectrum(spectrum, "initial")
+    rough.check_spectrum(spectrum, "initial")
     jobs = _jobs(track, traffic, spectrum, n_realisations, n_steps, years,
                  seed, numerics, contact, wear, n_per_band, lambda_min_m,
                  lambda_max_m)

@@ -952,7 +952,7 @@ def _field_harmonics(track, wheelset, speed, k, op, contact, wear,
 
 def _spectrum_arg(spectrum, name):
     spec = rough.initial_spectrum() if spectrum is None else spectrum
-    rough._check_spectrum(spec, name)
+    rough.check_spectrum(spec, name)
     centres = np.array([rough.band_centre(w) for w in spec.index])
     return spec, centres
 

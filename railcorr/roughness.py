@@ -63,6 +63,7 @@ __all__ = [
     "contact_filter_band_db", "read_profile_csv", "write_profile_csv",
     "iso3095_limit", "cnossos_contact_filter", "segment_spectra",
     "round_trip_table", "record_length_study", "line_average_study",
+    "check_spectrum",
 ]
 
 #: Reference roughness of the level, m (1 um; paper Eq. 1, EN 15610).
@@ -265,9 +266,9 @@ WAVELENGTH_RANGE_M = (1e-3, 1.0)
 LEVEL_RANGE_DB = (-60.0, 60.0)
 
 
-def _check_spectrum(spectrum: pd.Series, name: str = "spectrum",
-                    empty_bands: bool = False,
-                    level_range=LEVEL_RANGE_DB) -> pd.DataFrame:
+def check_spectrum(spectrum: pd.Series, name: str = "spectrum",
+                   empty_bands: bool = False,
+                   level_range=LEVEL_RANGE_DB) -> pd.DataFrame:
     """Validate a spectrum; return its rows of :func:`bands` with ``level_db``.
 
     The index must hold exact band centres in m within
@@ -276,6 +277,32 @@ def _check_spectrum(spectrum: pd.Series, name: str = "spectrum",
     roughness; ``None``: any finite level, e.g. a wear spectrum).
     ``empty_bands=True`` accepts -inf levels (a band without power, as
     :func:`band_levels` reports it).
+
+    Parameters
+    ----------
+    spectrum : pandas.Series
+        Band levels, dB re 1 um, indexed by exact band centres, m.
+    name : str
+        The parameter's name in error messages.
+    empty_bands : bool
+        Accept -inf levels.
+    level_range : (float, float) or None, dB re 1 um
+        Allowed levels; ``None``: any finite level.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The spectrum's rows of :func:`bands`, in its order, with a column
+        ``level_db``.
+
+    Raises
+    ------
+    TypeError
+        If ``spectrum`` is not a Series of numbers.
+    ValueError
+        On an empty spectrum, a wavelength that is not an exact band centre
+        or outside :data:`WAVELENGTH_RANGE_M`, a band given twice, or a
+        level that is not finite or outside ``level_range``.
     """
     if not isinstance(spectrum, pd.Series):
         raise checks.InputTypeError(
@@ -483,7 +510,7 @@ def average_spectra(spectra: Sequence[pd.Series]) -> pd.Series:
     if not spectra:
         raise ValueError("spectra is empty: nothing to average")
     first = spectra[0]
-    _check_spectrum(first, "spectra[0]", empty_bands=True, level_range=None)
+    check_spectrum(first, "spectra[0]", empty_bands=True, level_range=None)
     for i, s in enumerate(spectra[1:], start=1):
         if not isinstance(s, pd.Series) or not s.index.equals(first.index):
             raise ValueError(f"spectra[{i}] is not on the same bands as "
@@ -512,7 +539,7 @@ def round_trip_table(target: pd.Series,
         ``mean_db`` (energy mean, :func:`average_spectra`), ``min_db``,
         ``max_db`` (single realisations) and ``mean_minus_target_db``.
     """
-    _check_spectrum(target, "target")
+    check_spectrum(target, "target")
     mean = average_spectra(spectra)
     if not mean.index.equals(target.index):
         raise ValueError("spectra are not on the bands of target")
@@ -693,14 +720,14 @@ def sine_components(spectrum: pd.Series,
     Paper, section 5, Eqs. (2), (3) and (5).
     """
     return _sine_components(
-        _check_spectrum(spectrum),
+        check_spectrum(spectrum),
         checks.whole("n_per_band", n_per_band, 1, 100_000), seed)
 
 
 def _sine_components(table: pd.DataFrame, n_per_band: int,
                      seed) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`sine_components` of a validated spectrum (``table`` from
-    :func:`_check_spectrum`)."""
+    :func:`check_spectrum`)."""
     m = len(table)
     k_lo = 2.0 * np.pi / table["upper_m"].to_numpy()     # longest wavelength
     k_hi = 2.0 * np.pi / table["lower_m"].to_numpy()
@@ -777,7 +804,7 @@ def synthesize(spectrum: pd.Series, length_m: float, dx_m: float = 0.5e-3,
     x0_m = checks.number("x0_m", x0_m, unit="m")
     if seed is not None and not isinstance(seed, np.random.SeedSequence):
         seed = checks.seed("seed", seed)
-    table = _check_spectrum(spectrum)
+    table = check_spectrum(spectrum)
     _check_nyquist(table, dx, "dx_m")
     n = int(round(length / dx))
     if n < 2:
@@ -988,7 +1015,7 @@ def record_length_study(spectrum: pd.Series, lengths_m: Sequence[float],
         Long format: columns ``seed``, ``length_m``, ``wavelength_m``,
         ``error_db`` (analysed - target).
     """
-    table = _check_spectrum(spectrum)
+    table = check_spectrum(spectrum)
     lengths = sorted(_check_positive("lengths_m", v) for v in lengths_m)
     if not lengths:
         raise ValueError("lengths_m is empty")
@@ -1041,7 +1068,7 @@ def line_average_study(spectrum: pd.Series, n_lines: int, line_m: float,
         ``record_rms_db``, ``lines_mean_db``, ``lines_rms_db``: the mean and
         rms over the seeds of analysed - target, dB.
     """
-    _check_spectrum(spectrum)
+    check_spectrum(spectrum)
     if isinstance(n_lines, bool) or int(n_lines) != n_lines or n_lines < 1:
         raise ValueError(f"n_lines must be a whole number >= 1, got "
                          f"{n_lines!r}")

@@ -451,6 +451,18 @@ def test_spectra_in_the_wrong_units_or_levels_are_refused():
     assert np.isfinite(rg.average_spectra([s - 120.0, s - 110.0])).all()
 
 
+def test_check_spectrum_returns_the_band_rows_and_names_the_parameter():
+    s = rg.initial_spectrum(0.0315, 0.063)
+    table = rg.check_spectrum(s)
+    assert list(table["nominal_mm"]) == [63, 50, 40, 31.5]
+    np.testing.assert_array_equal(table["level_db"], s.to_numpy())
+    with pytest.raises(ValueError, match="initial lists a band twice"):
+        rg.check_spectrum(pd.concat([s, s.iloc[:1]]), "initial")
+    with pytest.raises(ValueError, match=r"wear level -1[01][0-9].* dB re 1 um"):
+        rg.check_spectrum(s - 110.0, "wear")
+    assert len(rg.check_spectrum(s - 110.0, level_range=None)) == 4
+
+
 def test_band_levels_of_a_huge_or_tiny_profile_stay_finite():
     x = np.arange(0.0, 2.0, 0.5e-3)
     sine = np.sin(2 * np.pi * x / 0.02)
