@@ -663,6 +663,11 @@ class Profile:
                 f"{np.sqrt(np.mean(self.r ** 2)) * 1e6:.3g} um)")
 
 
+# Its public home: error messages (checks.instance) and pickles name it
+# railcorr.roughness.Profile, wherever in the subpackage it is defined.
+Profile.__module__ = "railcorr.roughness"
+
+
 def _check_nyquist(table: pd.DataFrame, dx: float, what: str) -> None:
     """Refuse a spacing coarser than half the shortest band's lower edge."""
     i = int(np.argmin(table["lower_m"].to_numpy()))

@@ -1,0 +1,49 @@
+"""Rail roughness: 1/3-octave band spectra, profile synthesis and analysis.
+
+The paper's section 5 in code, one file per job:
+
+- ``spectrum`` -- band spectra: the house format and its check, the initial
+  spectrum (Eq. 4), spectra from tables, level conversions, energy average.
+
+Conventions
+-----------
+- Spectra are :class:`pandas.Series` named ``"level_db"`` (dB re 1 um),
+  indexed by the *exact* band-centre wavelength in m (index name
+  ``"wavelength_m"``), longest wavelength first as in the EN 15610 and
+  ISO 3095 tables.  The nominal labels (..., 31.5, 25, 20, ... mm) are for
+  display only (:func:`nominal_mm`).
+- Roughness ``r`` is in m, positive = rail surface higher (a bump), x along
+  the rail in the direction of travel (docs/model.md section 9).  Micrometres
+  appear only in the CSV files and in names (``roughness_um``).
+
+References
+----------
+Paper: "Numerical prediction of rail roughness growth on tangent railway
+tracks", section 5, Eqs. (1)-(5).  EN 15610:2019 (rail roughness
+measurement: band definition, L/4 record-length rule).  docs/model.md
+sections 3, 4 and 9.
+"""
+
+from railcorr.roughness.spectrum import (
+    R_REF, DEFAULT_N_PER_BAND, GRID_TOLERANCE, bands, band_centre,
+    nominal_mm, min_record_length, longest_resolvable_band,
+    initial_spectrum, spectrum_from_table, Profile, synthesize,
+    band_levels, average_spectra, sine_level_db, peak_to_peak_from_band,
+    patch_filter, patch_transfer, sine_components, contact_filter_db,
+    contact_filter_band_db, read_profile_csv, write_profile_csv,
+    iso3095_limit, cnossos_contact_filter, segment_spectra,
+    round_trip_table, record_length_study, line_average_study,
+    check_spectrum, WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
+
+__all__ = [
+    "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",
+    "band_centre", "nominal_mm", "min_record_length",
+    "longest_resolvable_band", "initial_spectrum", "spectrum_from_table",
+    "Profile", "synthesize", "band_levels", "average_spectra",
+    "sine_level_db", "peak_to_peak_from_band", "patch_filter",
+    "patch_transfer", "sine_components", "contact_filter_db",
+    "contact_filter_band_db", "read_profile_csv", "write_profile_csv",
+    "iso3095_limit", "cnossos_contact_filter", "segment_spectra",
+    "round_trip_table", "record_length_study", "line_average_study",
+    "check_spectrum", "WAVELENGTH_RANGE_M", "LEVEL_RANGE_DB",
+]
