@@ -5,7 +5,9 @@ The paper's section 5 in code, one file per job:
 - ``bands`` -- the 1/3-octave band system (EN 15610): band table, exact centres,
   nominal labels, the L/4 record-length and Nyquist rules;
 - ``spectrum`` -- band spectra: the house format and its check, the initial
-  spectrum (Eq. 4), spectra from tables, level conversions, energy average.
+  spectrum (Eq. 4), spectra from tables, level conversions, energy average;
+- ``profile`` -- :class:`Profile`, a roughness profile on a uniform grid, and its
+  checks.
 
 Conventions
 -----------
@@ -30,14 +32,15 @@ from railcorr.roughness.bands import (
     bands, band_centre, nominal_mm, min_record_length,
     longest_resolvable_band)
 from railcorr.roughness.spectrum import (
-    R_REF, DEFAULT_N_PER_BAND, GRID_TOLERANCE, initial_spectrum,
-    spectrum_from_table, Profile, synthesize, band_levels, average_spectra,
-    sine_level_db, peak_to_peak_from_band, patch_filter, patch_transfer,
-    sine_components, contact_filter_db, contact_filter_band_db,
-    read_profile_csv, write_profile_csv, iso3095_limit,
-    cnossos_contact_filter, segment_spectra, round_trip_table,
-    record_length_study, line_average_study, check_spectrum,
-    WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
+    R_REF, DEFAULT_N_PER_BAND, initial_spectrum, spectrum_from_table,
+    synthesize, band_levels, average_spectra, sine_level_db,
+    peak_to_peak_from_band, patch_filter, patch_transfer, sine_components,
+    contact_filter_db, contact_filter_band_db, read_profile_csv,
+    write_profile_csv, iso3095_limit, cnossos_contact_filter,
+    segment_spectra, round_trip_table, record_length_study,
+    line_average_study, check_spectrum, WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
+from railcorr.roughness.profile import (
+    GRID_TOLERANCE, Profile)
 
 __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",
