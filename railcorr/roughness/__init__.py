@@ -7,7 +7,9 @@ The paper's section 5 in code, one file per job:
 - ``spectrum`` -- band spectra: the house format and its check, the initial
   spectrum (Eq. 4), spectra from tables, level conversions, energy average;
 - ``profile`` -- :class:`Profile`, a roughness profile on a uniform grid, and its
-  checks.
+  checks;
+- ``studies`` -- synthesis against analysis: round trip, record length, line
+  average.
 
 Conventions
 -----------
@@ -37,10 +39,11 @@ from railcorr.roughness.spectrum import (
     peak_to_peak_from_band, patch_filter, patch_transfer, sine_components,
     contact_filter_db, contact_filter_band_db, read_profile_csv,
     write_profile_csv, iso3095_limit, cnossos_contact_filter,
-    segment_spectra, round_trip_table, record_length_study,
-    line_average_study, check_spectrum, WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
+    segment_spectra, check_spectrum, WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
 from railcorr.roughness.profile import (
     GRID_TOLERANCE, Profile)
+from railcorr.roughness.studies import (
+    round_trip_table, record_length_study, line_average_study)
 
 __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",
