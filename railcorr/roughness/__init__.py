@@ -8,6 +8,8 @@ The paper's section 5 in code, one file per job:
   spectrum (Eq. 4), spectra from tables, level conversions, energy average;
 - ``profile`` -- :class:`Profile`, a roughness profile on a uniform grid, and its
   checks;
+- ``synthesis`` -- a profile with a given spectrum as a sum of sines
+  (Eqs. 2, 3 and 5);
 - ``studies`` -- synthesis against analysis: round trip, record length, line
   average.
 
@@ -34,14 +36,16 @@ from railcorr.roughness.bands import (
     bands, band_centre, nominal_mm, min_record_length,
     longest_resolvable_band)
 from railcorr.roughness.spectrum import (
-    R_REF, DEFAULT_N_PER_BAND, initial_spectrum, spectrum_from_table,
-    synthesize, band_levels, average_spectra, sine_level_db,
-    peak_to_peak_from_band, patch_filter, patch_transfer, sine_components,
-    contact_filter_db, contact_filter_band_db, read_profile_csv,
-    write_profile_csv, iso3095_limit, cnossos_contact_filter,
-    segment_spectra, check_spectrum, WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
+    R_REF, initial_spectrum, spectrum_from_table, band_levels,
+    average_spectra, sine_level_db, peak_to_peak_from_band, patch_filter,
+    patch_transfer, contact_filter_db, contact_filter_band_db,
+    read_profile_csv, write_profile_csv, iso3095_limit,
+    cnossos_contact_filter, segment_spectra, check_spectrum,
+    WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
 from railcorr.roughness.profile import (
     GRID_TOLERANCE, Profile)
+from railcorr.roughness.synthesis import (
+    DEFAULT_N_PER_BAND, synthesize, sine_components)
 from railcorr.roughness.studies import (
     round_trip_table, record_length_study, line_average_study)
 

@@ -22,8 +22,8 @@ from railcorr.roughness.bands import (
     _check_positive, longest_resolvable_band, nominal_mm)
 from railcorr.roughness.profile import Profile
 from railcorr.roughness.spectrum import (
-    DEFAULT_N_PER_BAND, average_spectra, band_levels, check_spectrum,
-    segment_spectra, synthesize)
+    average_spectra, band_levels, check_spectrum, segment_spectra)
+from railcorr.roughness.synthesis import DEFAULT_N_PER_BAND, synthesize
 
 
 def round_trip_table(target: pd.Series,
