@@ -10,6 +10,8 @@ The paper's section 5 in code, one file per job:
   checks;
 - ``synthesis`` -- a profile with a given spectrum as a sum of sines
   (Eqs. 2, 3 and 5);
+- ``analysis`` -- the band spectrum of a sampled profile (Eq. 1), whole or in
+  segments;
 - ``studies`` -- synthesis against analysis: round trip, record length, line
   average.
 
@@ -36,16 +38,17 @@ from railcorr.roughness.bands import (
     bands, band_centre, nominal_mm, min_record_length,
     longest_resolvable_band)
 from railcorr.roughness.spectrum import (
-    R_REF, initial_spectrum, spectrum_from_table, band_levels,
-    average_spectra, sine_level_db, peak_to_peak_from_band, patch_filter,
-    patch_transfer, contact_filter_db, contact_filter_band_db,
-    read_profile_csv, write_profile_csv, iso3095_limit,
-    cnossos_contact_filter, segment_spectra, check_spectrum,
-    WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
+    R_REF, initial_spectrum, spectrum_from_table, average_spectra,
+    sine_level_db, peak_to_peak_from_band, patch_filter, patch_transfer,
+    contact_filter_db, contact_filter_band_db, read_profile_csv,
+    write_profile_csv, iso3095_limit, cnossos_contact_filter,
+    check_spectrum, WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
 from railcorr.roughness.profile import (
     GRID_TOLERANCE, Profile)
 from railcorr.roughness.synthesis import (
     DEFAULT_N_PER_BAND, synthesize, sine_components)
+from railcorr.roughness.analysis import (
+    band_levels, segment_spectra)
 from railcorr.roughness.studies import (
     round_trip_table, record_length_study, line_average_study)
 

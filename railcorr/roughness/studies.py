@@ -18,11 +18,11 @@ from typing import Iterable, Sequence
 import numpy as np
 import pandas as pd
 
+from railcorr.roughness.analysis import band_levels, segment_spectra
 from railcorr.roughness.bands import (
     _check_positive, longest_resolvable_band, nominal_mm)
 from railcorr.roughness.profile import Profile
-from railcorr.roughness.spectrum import (
-    average_spectra, band_levels, check_spectrum, segment_spectra)
+from railcorr.roughness.spectrum import average_spectra, check_spectrum
 from railcorr.roughness.synthesis import DEFAULT_N_PER_BAND, synthesize
 
 
