@@ -13,7 +13,9 @@ The paper's section 5 in code, one file per job:
 - ``analysis`` -- the band spectrum of a sampled profile (Eq. 1), whole or in
   segments;
 - ``studies`` -- synthesis against analysis: round trip, record length, line
-  average.
+  average;
+- ``contact_filter`` -- the roughness seen through the Hertz contact patch and
+  its transfer function.
 
 Conventions
 -----------
@@ -39,8 +41,7 @@ from railcorr.roughness.bands import (
     longest_resolvable_band)
 from railcorr.roughness.spectrum import (
     R_REF, initial_spectrum, spectrum_from_table, average_spectra,
-    sine_level_db, peak_to_peak_from_band, patch_filter, patch_transfer,
-    contact_filter_db, contact_filter_band_db, read_profile_csv,
+    sine_level_db, peak_to_peak_from_band, read_profile_csv,
     write_profile_csv, iso3095_limit, cnossos_contact_filter,
     check_spectrum, WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
 from railcorr.roughness.profile import (
@@ -51,6 +52,9 @@ from railcorr.roughness.analysis import (
     band_levels, segment_spectra)
 from railcorr.roughness.studies import (
     round_trip_table, record_length_study, line_average_study)
+from railcorr.roughness.contact_filter import (
+    patch_filter, patch_transfer, contact_filter_db,
+    contact_filter_band_db)
 
 __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",
