@@ -15,7 +15,8 @@ The paper's section 5 in code, one file per job:
 - ``studies`` -- synthesis against analysis: round trip, record length, line
   average;
 - ``contact_filter`` -- the roughness seen through the Hertz contact patch and
-  its transfer function.
+  its transfer function;
+- ``profile_csv`` -- profiles at the file edge (CSV, x in m, roughness in um).
 
 Conventions
 -----------
@@ -41,9 +42,9 @@ from railcorr.roughness.bands import (
     longest_resolvable_band)
 from railcorr.roughness.spectrum import (
     R_REF, initial_spectrum, spectrum_from_table, average_spectra,
-    sine_level_db, peak_to_peak_from_band, read_profile_csv,
-    write_profile_csv, iso3095_limit, cnossos_contact_filter,
-    check_spectrum, WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
+    sine_level_db, peak_to_peak_from_band, iso3095_limit,
+    cnossos_contact_filter, check_spectrum, WAVELENGTH_RANGE_M,
+    LEVEL_RANGE_DB)
 from railcorr.roughness.profile import (
     GRID_TOLERANCE, Profile)
 from railcorr.roughness.synthesis import (
@@ -55,6 +56,8 @@ from railcorr.roughness.studies import (
 from railcorr.roughness.contact_filter import (
     patch_filter, patch_transfer, contact_filter_db,
     contact_filter_band_db)
+from railcorr.roughness.profile_csv import (
+    read_profile_csv, write_profile_csv)
 
 __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",
