@@ -16,7 +16,9 @@ The paper's section 5 in code, one file per job:
   average;
 - ``contact_filter`` -- the roughness seen through the Hertz contact patch and
   its transfer function;
-- ``profile_csv`` -- profiles at the file edge (CSV, x in m, roughness in um).
+- ``profile_csv`` -- profiles at the file edge (CSV, x in m, roughness in um);
+- ``reference`` -- reference tables: the ISO 3095 limit, the CNOSSOS-EU contact
+  filter.
 
 Conventions
 -----------
@@ -42,9 +44,8 @@ from railcorr.roughness.bands import (
     longest_resolvable_band)
 from railcorr.roughness.spectrum import (
     R_REF, initial_spectrum, spectrum_from_table, average_spectra,
-    sine_level_db, peak_to_peak_from_band, iso3095_limit,
-    cnossos_contact_filter, check_spectrum, WAVELENGTH_RANGE_M,
-    LEVEL_RANGE_DB)
+    sine_level_db, peak_to_peak_from_band, check_spectrum,
+    WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
 from railcorr.roughness.profile import (
     GRID_TOLERANCE, Profile)
 from railcorr.roughness.synthesis import (
@@ -58,6 +59,8 @@ from railcorr.roughness.contact_filter import (
     contact_filter_band_db)
 from railcorr.roughness.profile_csv import (
     read_profile_csv, write_profile_csv)
+from railcorr.roughness.reference import (
+    iso3095_limit, cnossos_contact_filter)
 
 __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",
