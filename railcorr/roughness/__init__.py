@@ -2,34 +2,29 @@
 
 The paper's section 5 in code, one file per job:
 
-- ``bands`` -- the 1/3-octave band system (EN 15610): band table, exact centres,
-  nominal labels, the L/4 record-length and Nyquist rules;
-- ``spectrum`` -- band spectra: the house format and its check, the initial
-  spectrum (Eq. 4), spectra from tables, level conversions, energy average;
-- ``profile`` -- :class:`Profile`, a roughness profile on a uniform grid, and its
-  checks;
-- ``synthesis`` -- a profile with a given spectrum as a sum of sines
-  (Eqs. 2, 3 and 5);
-- ``analysis`` -- the band spectrum of a sampled profile (Eq. 1), whole or in
-  segments;
-- ``studies`` -- synthesis against analysis: round trip, record length, line
+- ``bands.py`` -- the 1/3-octave band system (EN 15610): band table, exact
+  centres, nominal labels, the L/4 record-length and Nyquist rules;
+- ``spectrum.py`` -- band spectra: the house format and its check, the
+  initial spectrum (Eq. 4), spectra from tables, level conversions, energy
   average;
-- ``contact_filter`` -- the roughness seen through the Hertz contact patch and
-  its transfer function;
-- ``profile_csv`` -- profiles at the file edge (CSV, x in m, roughness in um);
-- ``reference`` -- reference tables: the ISO 3095 limit, the CNOSSOS-EU contact
-  filter.
+- ``profile.py`` -- :class:`Profile`, a roughness profile on a uniform grid,
+  and its checks;
+- ``synthesis.py`` -- a profile with a given spectrum as a sum of sines
+  (Eqs. 2, 3 and 5);
+- ``analysis.py`` -- the band spectrum of a sampled profile (Eq. 1), whole
+  or in segments;
+- ``studies.py`` -- synthesis against analysis: round trip, record length,
+  line average;
+- ``contact_filter.py`` -- the roughness seen through the Hertz contact
+  patch and its transfer function;
+- ``profile_csv.py`` -- profiles at the file edge (CSV, x in m, roughness in
+  um);
+- ``reference.py`` -- reference tables: the ISO 3095 limit, the CNOSSOS-EU
+  contact filter.
 
-Conventions
------------
-- Spectra are :class:`pandas.Series` named ``"level_db"`` (dB re 1 um),
-  indexed by the *exact* band-centre wavelength in m (index name
-  ``"wavelength_m"``), longest wavelength first as in the EN 15610 and
-  ISO 3095 tables.  The nominal labels (..., 31.5, 25, 20, ... mm) are for
-  display only (:func:`nominal_mm`).
-- Roughness ``r`` is in m, positive = rail surface higher (a bump), x along
-  the rail in the direction of travel (docs/model.md section 9).  Micrometres
-  appear only in the CSV files and in names (``roughness_um``).
+The spectrum format is stated in ``spectrum.py``, the units and sign of a
+profile in ``profile.py``.  Everything public is imported here:
+``from railcorr.roughness import synthesize``.
 
 References
 ----------
@@ -46,21 +41,17 @@ from railcorr.roughness.spectrum import (
     R_REF, initial_spectrum, spectrum_from_table, average_spectra,
     sine_level_db, peak_to_peak_from_band, check_spectrum,
     WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
-from railcorr.roughness.profile import (
-    GRID_TOLERANCE, Profile)
+from railcorr.roughness.profile import GRID_TOLERANCE, Profile
 from railcorr.roughness.synthesis import (
     DEFAULT_N_PER_BAND, synthesize, sine_components)
-from railcorr.roughness.analysis import (
-    band_levels, segment_spectra)
+from railcorr.roughness.analysis import band_levels, segment_spectra
 from railcorr.roughness.studies import (
     round_trip_table, record_length_study, line_average_study)
 from railcorr.roughness.contact_filter import (
     patch_filter, patch_transfer, contact_filter_db,
     contact_filter_band_db)
-from railcorr.roughness.profile_csv import (
-    read_profile_csv, write_profile_csv)
-from railcorr.roughness.reference import (
-    iso3095_limit, cnossos_contact_filter)
+from railcorr.roughness.profile_csv import read_profile_csv, write_profile_csv
+from railcorr.roughness.reference import iso3095_limit, cnossos_contact_filter
 
 __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",

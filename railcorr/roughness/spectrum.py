@@ -1,39 +1,20 @@
-"""Rail roughness: 1/3-octave band spectra, profile synthesis and analysis.
+"""Band spectra of rail roughness: their format, checks and constructors.
 
-The paper's section 5 in code:
-
-- :func:`bands` -- the 1/3-octave wavelength bands (one definition, used by
-  everything else);
-- :func:`initial_spectrum` -- the initial spectrum of a smooth rail, Eq. (4);
-  :func:`spectrum_from_table` for any other band spectrum;
-- :func:`synthesize` -- a roughness profile as a sum of sines, Eqs. (2), (3)
-  and (5), returned as a :class:`Profile`;
-- :func:`band_levels` -- the band spectrum of any sampled profile, Eq. (1);
-  :func:`average_spectra` -- the energy average of several spectra;
-- :func:`patch_filter` -- the roughness the wheel sees through its Hertz
-  contact patch, and :func:`contact_filter_db` /
-  :func:`contact_filter_band_db` -- its analytic transfer function;
-- :func:`read_profile_csv` / :func:`write_profile_csv` -- profiles at the
-  file edge (x in m, roughness in um);
-- :func:`iso3095_limit`, :func:`cnossos_contact_filter` -- reference tables.
-
-Conventions
------------
-- Spectra are :class:`pandas.Series` named ``"level_db"`` (dB re 1 um),
-  indexed by the *exact* band-centre wavelength in m (index name
-  ``"wavelength_m"``), longest wavelength first as in the EN 15610 and
-  ISO 3095 tables.  The nominal labels (..., 31.5, 25, 20, ... mm) are for
-  display only (:func:`nominal_mm`).
-- Roughness ``r`` is in m, positive = rail surface higher (a bump), x along
-  the rail in the direction of travel (docs/model.md section 9).  Micrometres
-  appear only in the CSV files and in names (``roughness_um``).
+A spectrum is a :class:`pandas.Series` named ``"level_db"`` (dB re 1 um),
+indexed by the *exact* band-centre wavelength in m (index name
+``"wavelength_m"``), longest wavelength first as in the EN 15610 and
+ISO 3095 tables; the nominal labels (..., 31.5, 25, 20, ... mm) are for
+display only (:func:`railcorr.roughness.nominal_mm`).
+:func:`check_spectrum` checks that format; :func:`initial_spectrum` is the
+initial spectrum of a smooth rail, Eq. (4), :func:`spectrum_from_table` any
+other band table; :func:`sine_level_db` and :func:`peak_to_peak_from_band`
+convert levels; :func:`average_spectra` is the energy average of spectra.
 
 References
 ----------
-Paper: "Numerical prediction of rail roughness growth on tangent railway
-tracks", section 5, Eqs. (1)-(5).  EN 15610:2019 (rail roughness
-measurement: band definition, L/4 record-length rule).  docs/model.md sections 3,
-4 and 9.
+Paper, section 5, Eqs. (1) and (4), and section 7, step 5 (the average of
+spectra).  EN 15610:2019 (level re 1 um, band definition).  docs/model.md
+sections 4 and 9.
 """
 
 from __future__ import annotations
@@ -48,19 +29,12 @@ from railcorr import checks
 from railcorr.roughness.bands import (
     _band_number, _band_table, _centre, _nominal_mm, bands)
 
-
 #: Reference roughness of the level, m (1 um; paper Eq. 1, EN 15610).
 R_REF = 1e-6
-
 
 # Accepted distance of a table wavelength from a band's nominal label or
 # exact centre (relative); neighbouring bands are 26 % apart.
 _SNAP_TOLERANCE = 0.01
-
-
-# --------------------------------------------------------------------------
-# Bands and spectra
-# --------------------------------------------------------------------------
 
 
 def _spectrum(centres: np.ndarray, levels: np.ndarray) -> pd.Series:
@@ -332,20 +306,5 @@ def average_spectra(spectra: Sequence[pd.Series]) -> pd.Series:
                       for s in spectra], axis=0)
     with np.errstate(divide="ignore"):
         return _spectrum(first.index.to_numpy(), 10.0 * np.log10(energy))
-
-
-# --------------------------------------------------------------------------
-# Profiles
-# --------------------------------------------------------------------------
-
-
-# --------------------------------------------------------------------------
-# Contact filter
-# --------------------------------------------------------------------------
-
-
-# --------------------------------------------------------------------------
-# Files
-# --------------------------------------------------------------------------
 
 
