@@ -393,7 +393,7 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
     checks.instance("validity", validity, Validity)
     keep_profiles = checks.flag("keep_profiles", keep_profiles)
     spectrum = rough.initial_spectrum() if initial is None else initial
-    rough._check_spectrum(spectrum, "initial")
+    rough.check_spectrum(spectrum, "initial")
     record = parameter_record(track, traffic, spectrum, n_realisations,
                               n_steps, years, seed, numerics, contact, wear,
                               n_per_band, lambda_min_m, lambda_max_m,
