@@ -222,8 +222,8 @@ def test_wear_error_against_time_step(monkeypatch):
                                          r"steps \(it is 6.667\)"):
         wear(3e-5)
     # what the rule protects against: lift it and dt = 0.1 ms is dBs off
-    monkeypatch.setattr(passage.kernel, "DT_STEPS_PER_WAVELENGTH", 1)
-    monkeypatch.setattr(passage.kernel, "DT_MAX", 1e-3)
+    monkeypatch.setattr(passage.settings, "DT_STEPS_PER_WAVELENGTH", 1)
+    monkeypatch.setattr(passage.settings, "DT_MAX", 1e-3)
     err = (wear(1e-4) - ref).abs()
     assert err.loc[rough.band_centre(0.010)] > 1.5
     # the default step is valid at every speed the dashboard offers

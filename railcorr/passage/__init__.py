@@ -1,16 +1,32 @@
 """One driven wheelset passage in the time domain (paper Sects. 4 and 6).
 
-Being split into files by job; for now everything is in ``kernel.py``.
+The model and its two solvers are described in
+:mod:`railcorr.passage.simulate`.  Files, one job each:
+
+- ``settings``  -- :class:`Numerics`, the evaluated bays, the time-step rule;
+- ``setup``     -- the inputs shared by both solvers: wheel path, filtered
+  roughness, Hertz tables, in-element flexibility, quasi-static start;
+- ``modes``     -- complex modes of the track, element flexibility tables;
+- ``kernel``    -- the compiled time loop, and the wheel and contact step
+  both solvers share (numba);
+- ``fast``      -- the fast solver: complex-mode start, runs the kernel;
+- ``reference`` -- the reference solver: Newmark on the full FE track;
+- ``simulate``  -- :func:`simulate`, the entry point, and the wear it leaves;
+- ``result``    -- :class:`PassageResult`, :func:`wear_spectrum`,
+  :func:`startup_transient`;
+- ``cases``     -- the paper's cases of Fig. 4(a) and their runs.
 """
 
-from railcorr.passage.kernel import (DT_MAX, DT_SHORTEST_WAVELENGTH,
-                                     DT_STEPS_PER_WAVELENGTH, PAPER_CASES,
-                                     Case, Numerics, PassageResult,
-                                     complex_modes, contact_period,
-                                     element_flexibility, evaluation_window,
-                                     max_time_step, profiles, run_cases,
-                                     simulate, startup_transient,
+from railcorr.passage.cases import PAPER_CASES, Case, profiles, run_cases
+from railcorr.passage.modes import complex_modes
+from railcorr.passage.result import (PassageResult, startup_transient,
                                      wear_spectrum)
+from railcorr.passage.settings import (DT_MAX, DT_SHORTEST_WAVELENGTH,
+                                       DT_STEPS_PER_WAVELENGTH, Numerics,
+                                       contact_period, evaluation_window,
+                                       max_time_step)
+from railcorr.passage.setup import element_flexibility
+from railcorr.passage.simulate import simulate
 
 __all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
            "startup_transient", "max_time_step", "DT_MAX",

@@ -1,0 +1,137 @@
+"""Complex modes of the track for the fast solver (paper Sect. 4).
+
+The undamped FE modes below ``f_max_hz`` reduce the track; the
+non-proportional damping is kept by diagonalising the reduced first-order
+system; the static flexibility of the truncated modes at the contact point
+is tabulated over one bay (residual-flexibility correction), and the
+instantaneous flexibility of each element the wheel crosses
+(:func:`_element_tables`).  Igeland 1996; Nielsen and Igeland 1995.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from railcorr import track as trk
+from railcorr.params import Track
+from railcorr.passage.setup import _static_lu
+
+
+@dataclass(frozen=True, eq=False)
+class _ComplexModes:
+    lam: np.ndarray      # (k,) eigenvalues kept (upper half-plane + real)
+    weight: np.ndarray   # (k,) 2 for a conjugate pair, 1 for a real one
+    Lin: np.ndarray      # (n_dof, k) input: z' = lam z + Lin[dof] . force
+    Rw: np.ndarray       # (n_dof, k) displacement output
+    Rv: np.ndarray       # (n_dof, k) velocity output
+    Vinv: np.ndarray     # (k, 2 m) modal state -> complex-mode state
+    Rw_weighted: np.ndarray  # Rw * weight (the kernel's outputs)
+    Rv_weighted: np.ndarray
+    g_res_x: np.ndarray  # positions in one bay for the residual flexibility
+    g_res: np.ndarray    # (3, n) residual static flexibility there:
+                         # w/force (m/N), psi/force = w/moment (1/N),
+                         # psi/moment (1/(N m))
+    spacing: float
+    n_modes: int
+
+
+@functools.lru_cache(maxsize=8)
+def _modes(track: Track, f_max_hz: float):
+    """:func:`railcorr.track.modes`, cached (``inf``: all of them)."""
+    return trk.modes(track, f_max_hz)
+
+
+@functools.lru_cache(maxsize=8)
+def complex_modes(track: Track, f_max_hz: float) -> _ComplexModes:
+    """Complex modes of the track reduced to its undamped modes < f_max_hz.
+
+    Cached per (track, f_max_hz): every passage on the same track reuses
+    them.
+    """
+    model = trk.build(track)
+    md = _modes(track, f_max_hz)
+    phi = md.shapes
+    m = phi.shape[1]
+    om2 = md.omega ** 2
+    Cm = phi.T @ (model.C @ phi)
+    A = np.zeros((2 * m, 2 * m))
+    A[:m, m:] = np.eye(m)
+    A[m:, :m] = -np.diag(om2)
+    A[m:, m:] = -Cm
+    lam, V = scipy.linalg.eig(A)
+    Vinv = np.linalg.inv(V)
+    tol = 1e-9 * np.abs(lam)
+    upper = lam.imag > tol
+    real = np.abs(lam.imag) <= tol
+    if 2 * upper.sum() + real.sum() == 2 * m:
+        keep = upper | real
+        weight = np.where(real[keep], 1.0, 2.0)
+    else:  # pragma: no cover - pairing failed: keep everything
+        keep = np.ones(2 * m, bool)
+        weight = np.ones(2 * m)
+    lam = lam[keep]
+    Lin = (Vinv[keep][:, m:] @ phi.T).T          # (n_dof, k)
+    Rw = phi @ V[:m, keep]
+    Rv = phi @ V[m:, keep]
+
+    # residual static flexibility at the contact point, over one bay
+    s = track.sleeper.spacing
+    xc = model.centre_sleeper_x
+    xr = xc + np.linspace(0.0, s, 32 * track.elements_per_bay + 1)
+    dofs, nw, npsi = model.rail_shape(xr)
+    cols = np.arange(xr.size)[:, None]
+    res = []
+    for shp in (nw, npsi):
+        B = np.zeros((model.n_dof, xr.size))
+        for k in range(xr.size):
+            np.add.at(B[:, k], dofs[k], shp[k])
+        res.append(_static_lu(model).solve(B)[dofs, cols])   # (n, 4)
+    ph_w = np.einsum("kj,kjm->km", nw, phi[dofs])
+    ph_p = np.einsum("kj,kjm->km", npsi, phi[dofs])
+    g_res = np.array([
+        np.einsum("kj,kj->k", nw, res[0]) - (ph_w**2) @ (1.0 / om2),
+        np.einsum("kj,kj->k", npsi, res[0]) - (ph_w * ph_p) @ (1.0 / om2),
+        np.einsum("kj,kj->k", npsi, res[1]) - (ph_p**2) @ (1.0 / om2)])
+    return _ComplexModes(lam=lam, weight=weight,
+                         Lin=np.ascontiguousarray(Lin),
+                         Rw=np.ascontiguousarray(Rw),
+                         Rv=np.ascontiguousarray(Rv),
+                         Vinv=np.ascontiguousarray(Vinv[keep]),
+                         Rw_weighted=np.ascontiguousarray(Rw * weight),
+                         Rv_weighted=np.ascontiguousarray(Rv * weight),
+                         g_res_x=xr - xc, g_res=np.ascontiguousarray(g_res),
+                         spacing=s, n_modes=m)
+
+
+def _element_tables(dofs, cm, dt):
+    """Instantaneous-flexibility tables of the elements the wheel crosses.
+
+    For the element with DOFs ``d`` (4 of them) and the end-of-step weight
+    ``G1 = (e^{lam dt} - 1 - lam dt) / (lam^2 dt)`` of each complex mode,
+    ``Gw[j, l] = sum_q weight_q Re(G1_q Rw[d_j, q] Lin[d_l, q])`` (and
+    ``Gv`` with the velocity output ``Rv``): contracted with the shape
+    functions they give the rail displacement / rotation velocity at the
+    wheel per unit force or moment applied there during the step.
+
+    Returns
+    -------
+    elem : numpy.ndarray of int, (n_steps,)
+        Row of the tables for each step.
+    Gw, Gv : numpy.ndarray, (n_elements, 4, 4)
+    """
+    uniq, elem = np.unique(dofs, axis=0, return_inverse=True)
+    lam = cm.lam
+    g1 = (np.exp(lam * dt) - 1.0 - lam * dt) / (lam * lam * dt)
+    wg = cm.weight * g1
+    ok = (uniq >= 0)[:, :, None]
+    L = np.where(ok, cm.Lin[uniq], 0.0)          # (n_el, 4, k)
+    Rw = np.where(ok, cm.Rw[uniq], 0.0)
+    Rv = np.where(ok, cm.Rv[uniq], 0.0)
+    Gw = np.einsum("ejq,elq,q->ejl", Rw, L, wg).real
+    Gv = np.einsum("ejq,elq,q->ejl", Rv, L, wg).real
+    return (np.ascontiguousarray(elem.ravel()), np.ascontiguousarray(Gw),
+            np.ascontiguousarray(Gv))

@@ -1,0 +1,240 @@
+"""Numerical settings of a passage and the time-step rule (docs/model.md §9).
+
+:class:`Numerics` (time step, evaluated bays, run-in, the switches of the
+conventions the paper leaves open), the evaluated stretch of rail
+(:func:`evaluation_window`), the contact period that bounds the time step
+(:func:`contact_period`) and the time-step rule (:func:`max_time_step`)
+that keeps the wear spectrum of Fig. 4(a) accurate at any speed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from railcorr import checks
+from railcorr import contact as hz
+from railcorr import wear as wr
+from railcorr.params import (CONTACT, Contact, Track, Wheelset, kmh,
+                             to_kmh)
+
+
+@dataclass(frozen=True)
+class Numerics:
+    """Numerical settings of a passage (defaults: the paper; docs/model.md §9).
+
+    Parameters
+    ----------
+    dt : float, s
+        Time step (the paper's 0.01 ms), in (0, 1 ms]; a passage also
+        checks it against the time-step rule at its speed
+        (:func:`max_time_step`: 10 us holds up to 300 km/h).
+    evaluated_bays : int
+        Bays in the middle of the model over which the wear is evaluated.
+    run_in_bays : float
+        Distance the wheel runs before the evaluated bays, in bays.
+    taper_bays : float
+        The roughness is faded in (raised cosine) over this length at the
+        start of the run-in, so that it does not start with a step.
+    run_out : float, m
+        Distance run beyond the evaluated bays (covers the wear-centre
+        offset and the averaging window).
+    f_max_hz : float, Hz, or None
+        Highest undamped mode kept by the fast solver; ``None`` (default)
+        keeps every mode of the FE model, so that the fast solver integrates
+        exactly the system the reference solver does.  A truncated basis is
+        corrected by the residual static flexibility of the dropped modes
+        (displacement and rotation under the wheel); at 16 kHz it gives the
+        normal force within 0.1 % but the rail-surface velocity, hence the
+        creep force, less well (up to 0.7 dB in one band of a short record).
+    enrich_elements : bool
+        Add the in-element static flexibility under the wheel (removes the
+        mesh-passing artefact at ``v / Le``; see
+        :func:`element_flexibility`).
+    rail_surface_velocity : bool
+        Include the rail-head surface velocity ``h psi_dot`` in the
+        creepage and the reaction moment on the rail (docs/model.md §9: on).
+    wear_offset : {"carter", "none"} or float
+        Offset of the wear centre from the contact centre
+        (:func:`railcorr.wear.wear_offset`).
+    contact_shift : bool
+        Shift the wear position by the contact-point shift ``R r'``.
+    roughness_curvature : bool
+        Let the curvature of the filtered roughness change the along-rail
+        curvature ``1/R - r''`` that sets the patch dimensions ``a``, ``b``
+        (and Kalker's C11) at every instant (the paper, Sect. 4: on).
+    curvature_in_stiffness : bool
+        Let that curvature also change the Hertz constant ``C_H`` of the
+        normal contact (off by default).  Read literally, Hertz theory with
+        the local curvature gives both; but at wavelengths comparable to
+        the patch (2a = 15 mm) the local curvature is outside Hertz's
+        assumptions, and the finite patch is already accounted for by the
+        patch filter.  Linearised, the term turns the roughness input into
+        ``r (1 - k^2 d(approach)/d(curvature))``: -3.8 dB at 31.5 mm,
+        -17.7 dB at 20 mm, a sign change near 17 mm.  With it on, the
+        passenger peak at 80 km/h moves from the paper's 20 mm band to
+        80 mm (notebook 03 shows both); the paper's "non-linear compressive
+        stiffness ... according to Hertz" with the patch "calculated at
+        each instant" reads as this default.
+    contact_speed : bool
+        Use the contact-point speed ``v / (1 - R r'')`` in the dwell time
+        of Eq. (8) (on) or the train speed ``v`` (off).
+    averaging_window : float, s
+        Span of the paper's 20-evaluation mean (0.2 ms).
+    curvature_floor : float, -
+        Floor of ``(1/R - r'') R``, where a trough is sharper than the wheel.
+    wear_dx : float, m
+        Spacing of the wear grid (the paper's 0.5 mm).
+    """
+
+    dt: float = 1e-5
+    evaluated_bays: int = 20
+    run_in_bays: float = 6.0
+    taper_bays: float = 2.0
+    run_out: float = 0.03
+    f_max_hz: float | None = None
+    enrich_elements: bool = True
+    rail_surface_velocity: bool = True
+    wear_offset: object = "carter"
+    contact_shift: bool = True
+    roughness_curvature: bool = True
+    curvature_in_stiffness: bool = False
+    contact_speed: bool = True
+    averaging_window: float = wr.AVERAGING_WINDOW
+    curvature_floor: float = 0.05
+    wear_dx: float = 0.5e-3
+
+    def __post_init__(self):
+        def put(name, value):
+            object.__setattr__(self, name, value)
+
+        for name, lo, hi, unit in (("dt", 0, 1e-3, "s"),
+                                   ("run_in_bays", 0, 20, "bays"),
+                                   ("run_out", 0, 5, "m"),
+                                   ("averaging_window", 0, 0.01, "s"),
+                                   ("curvature_floor", 0, 1, "-"),
+                                   ("wear_dx", 0, 0.01, "m")):
+            put(name, checks.number(f"Numerics.{name}", getattr(self, name),
+                                    lo, hi, lo_open=True, unit=unit))
+        put("taper_bays", checks.number(
+            "Numerics.taper_bays", self.taper_bays, 0, self.run_in_bays,
+            unit="bays"))
+        put("evaluated_bays", checks.whole(
+            "Numerics.evaluated_bays", self.evaluated_bays, 1, 2000))
+        if self.f_max_hz is not None:
+            put("f_max_hz", checks.number(
+                "Numerics.f_max_hz (None: all modes)", self.f_max_hz, 100,
+                1e7, lo_open=True, unit="Hz"))
+        for name in ("enrich_elements", "rail_surface_velocity",
+                     "contact_shift", "roughness_curvature",
+                     "curvature_in_stiffness", "contact_speed"):
+            put(name, checks.flag(f"Numerics.{name}", getattr(self, name)))
+        if not isinstance(self.wear_offset, str):
+            put("wear_offset", checks.number(
+                "Numerics.wear_offset ('carter', 'none' or a fraction of a)",
+                self.wear_offset, -1, 1))
+        wr.wear_offset(self.wear_offset, np.zeros(1), np.zeros(1), np.ones(1), 1.0)
+
+
+def evaluation_window(track: Track, numerics: Numerics = Numerics()):
+    """The evaluated stretch of rail, centred in the model, m.
+
+    Returns
+    -------
+    (float, float)
+        Start and end of the ``numerics.evaluated_bays`` bays in the middle
+        of the model (from midspan to midspan).
+    """
+    n_eval = int(numerics.evaluated_bays)
+    if n_eval + 2 * numerics.run_in_bays > track.n_bays - 2:
+        raise ValueError(
+            f"Numerics.evaluated_bays = {n_eval} plus twice run_in_bays = "
+            f"{numerics.run_in_bays:g} does not fit in the track model of "
+            f"{track.n_bays} bays (allowed: at most n_bays - 2 in all)")
+    s = track.sleeper.spacing
+    start = 0.5 * (track.n_bays - n_eval) * s
+    start = round(start / s) * s  # a bay boundary (midspan) of the model
+    return start, start + n_eval * s
+
+
+def contact_period(wheelset: Wheelset, contact: Contact = CONTACT) -> float:
+    """Period of the wheel mass on the linearised static Hertz spring, s."""
+    k = hz.hertz_stiffness(wheelset.static_load, wheelset.wheel_radius, contact)
+    return 2.0 * math.pi * math.sqrt(wheelset.wheel_mass / float(k))
+
+
+# --------------------------------------------------------------------------
+# The time-step rule
+# --------------------------------------------------------------------------
+
+#: Shortest roughness wavelength the rule protects, m (the 10 mm band).
+DT_SHORTEST_WAVELENGTH = 0.010
+#: Time steps the wheel takes over that wavelength, at least.
+DT_STEPS_PER_WAVELENGTH = 12
+#: Longest time step at any speed, s.
+DT_MAX = 40e-6
+
+
+def max_time_step(speed_kmh: float,
+                  averaging_window: float = wr.AVERAGING_WINDOW) -> float:
+    """The longest time step that keeps the wear accurate at a speed, s.
+
+    The rule, checked when a passage is set up (:func:`simulate`):
+
+    1. ``v dt <= DT_SHORTEST_WAVELENGTH / DT_STEPS_PER_WAVELENGTH``: at
+       least 12 steps while the wheel runs over the 10 mm wavelength at the
+       running speed ``v``;
+    2. ``dt <= DT_MAX`` = 40 us at any speed;
+    3. the averaging window (the paper's 0.2 ms mean) is a whole number of
+       steps, so that the window averaged is the one asked for.
+
+    Its accuracy target: the wear spectrum of one passage within 0.5 dB of
+    the one at dt = 5 us in every 1/3-octave band from 10 to 100 mm.
+    Measured on the 20-bay Silent Track, ICM-III wheelset, one realisation
+    of the initial spectrum, 4 evaluated bays, 10-225 km/h: the steps the
+    rule allows stay within 0.3 dB.  Beyond it the error grows fast: at
+    130 km/h 0.8 dB at 50 us, 2-3 dB at 100 us, 9-12 dB at 200 us; at
+    20 km/h, where 12 steps per wavelength still hold, 3 dB at 100 us
+    (hence the cap); a window of a fractional number of steps (rounded to
+    a whole one) shifts the 10 mm band by up to 0.9 dB at 130 km/h
+    (dt = 30 us: 7 steps, 0.21 ms).  The default ``dt`` = 10 us satisfies
+    the rule up to 300 km/h.  ``tests/test_passage.py`` shows the error
+    against dt.
+
+    Parameters
+    ----------
+    speed_kmh : float, km/h
+        Running speed, in (0, 500].
+    averaging_window : float, s
+        :attr:`Numerics.averaging_window`.
+
+    Returns
+    -------
+    float, s
+        The largest dt of the rule: ``averaging_window / n`` for the
+        smallest whole ``n`` that meets 1 and 2.
+    """
+    v = kmh(checks.number("speed_kmh", speed_kmh, 0, 500, lo_open=True,
+                          unit="km/h"))
+    window = checks.number("averaging_window", averaging_window, 0, 0.01,
+                           lo_open=True, unit="s")
+    dt = min(DT_MAX, DT_SHORTEST_WAVELENGTH / (DT_STEPS_PER_WAVELENGTH * v))
+    return window / math.ceil(window / dt * (1 - 1e-9))
+
+
+def _check_time_step(numerics, speed):
+    """The time-step rule of :func:`max_time_step`; ValueError if broken."""
+    dt, window = numerics.dt, numerics.averaging_window
+    dt_max = max_time_step(to_kmh(speed), window)
+    steps = window / dt
+    if dt > dt_max * (1 + 1e-9) or abs(steps - round(steps)) > 1e-6 * steps:
+        raise ValueError(
+            f"Numerics.dt = {dt:g} s breaks the time-step rule at "
+            f"{to_kmh(speed):g} km/h: allowed dt <= {dt_max:.3g} s (at least "
+            f"{DT_STEPS_PER_WAVELENGTH} steps over the "
+            f"{DT_SHORTEST_WAVELENGTH * 1e3:g} mm wavelength, at most "
+            f"{DT_MAX * 1e6:g} us) and the averaging window "
+            f"{window * 1e3:g} ms a whole number of steps (it is "
+            f"{steps:.4g}); see railcorr.passage.max_time_step")

@@ -1,0 +1,300 @@
+"""The inputs of a passage, shared by both solvers (paper Sect. 4).
+
+From the track, the wheelset, the roughness and :class:`Numerics`: the
+wheel path and the rail shape functions under it, the patch-filtered
+roughness with its slope and curvature
+(:func:`railcorr.roughness.patch_filter`), the Hertz tables over the
+along-rail curvature, the in-element flexibility
+(:func:`element_flexibility`), the roughness taper and the quasi-static
+start of the track.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from railcorr import contact as hz
+from railcorr import roughness as rough
+from railcorr import track as trk
+from railcorr.passage.settings import (_check_time_step, contact_period,
+                                       evaluation_window)
+
+
+@dataclass
+class _Setup:
+    x: np.ndarray            # wheel positions at the step ends, m
+    x_load: np.ndarray       # where the load acts on the rail, m
+    speed: float
+    dt: float
+    dofs: np.ndarray         # (n, 4) rail DOFs under the wheel
+    nw: np.ndarray           # (n, 4) displacement shape functions
+    npsi: np.ndarray         # (n, 4) rotation shape functions
+    g_el: np.ndarray         # (n,) in-element flexibility, m/N
+    a_grid: np.ndarray       # semi-axes of the filter table, m
+    r_tab: np.ndarray        # (n, n_a) filtered roughness
+    r1_tab: np.ndarray       # (n, n_a) its slope
+    r2_tab: np.ndarray       # (n, n_a) its curvature
+    k0: float                # curvature grid start, 1/m (log-uniform)
+    dk: float
+    tab_alpha: np.ndarray    # Hertz coefficients over ln(curvature_along)
+    tab_beta: np.ndarray
+    tab_ch: np.ndarray
+    tab_c11: np.ndarray
+    p0: float
+    torque: float
+    mass: float
+    inertia: float
+    radius: float
+    head: float              # h, or 0 with the surface-velocity term off
+    shear_modulus: float
+    mu: float
+    curv_floor: float        # floor of the along-rail curvature, 1/m
+    c_r2: float              # 1: roughness curvature enters Hertz, 0: not
+    ch_fixed: float          # > 0: Hertz constant held at this value
+    n0: float                # static normal force, N
+    f0: float                # steady creep force, N
+    gamma0: float            # steady creepage
+
+
+def _hertz_tables(wheelset, contact, floor):
+    """The node arrays of a :class:`railcorr.contact.HertzTable` for the kernel.
+
+    Uniform in ln(curvature_along) from ``floor / R`` to ``40 / R``; columns
+    alpha, beta, C_H (= gamma^-3/2) and C11.
+    """
+    table = hz.HertzTable(contact, wheelset.wheel_radius,
+                          curvature_range=(floor, 40.0), n_nodes=1201)
+    alpha, beta, gamma, c11 = (np.ascontiguousarray(c) for c in table.nodes.T)
+    return table.log_k0, table.log_step, alpha, beta, gamma ** -1.5, c11
+
+
+def _prepare(track, wheelset, profile, speed, contact, numerics,
+             fixed_load_x=None):
+    model = trk.build(track)
+    x_start, x_end = evaluation_window(track, numerics)
+    s = track.sleeper.spacing
+    x0 = x_start - numerics.run_in_bays * s
+    x1 = x_end + numerics.run_out
+    n_steps = int(math.ceil((x1 - x0) / (speed * numerics.dt)))
+    x = x0 + speed * numerics.dt * np.arange(n_steps + 1)
+
+    period = contact_period(wheelset, contact)
+    if numerics.dt > period / 20.0:
+        raise ValueError(
+            f"Numerics.dt = {numerics.dt:g} s is too large for the contact "
+            f"stiffness: the wheel on the linearised Hertz spring has a "
+            f"period of {period:.3g} s; allowed dt <= {period / 20:.3g} s "
+            "(20 steps per period)")
+    _check_time_step(numerics, speed)
+    if numerics.averaging_window < numerics.dt:
+        raise ValueError(
+            f"Numerics.averaging_window = {numerics.averaging_window:g} s is "
+            f"shorter than the time step dt = {numerics.dt:g} s")
+
+    # the load moves with the wheel, or stays put while the roughness moves
+    # under it (a moving-irregularity model, for validation)
+    x_load = x if fixed_load_x is None else np.full(x.size, fixed_load_x)
+    dofs, nw, npsi = model.rail_shape(x_load)
+
+    # Hertz at the static load sets the range of the filter table
+    co = hz.hertz_coefficients(1.0 / wheelset.wheel_radius,
+                               hz.curvature_sum_across(contact), contact)
+    a_static = float(co.alpha) * wheelset.static_load ** (1.0 / 3.0)
+    a_grid = a_static * np.array([0.02, 0.2, 0.4, 0.55, 0.7, 0.8, 0.9, 1.0,
+                                  1.1, 1.2, 1.3, 1.45, 1.6, 1.8, 2.1, 2.5])
+    rp = _taper(profile, x0, numerics.taper_bays * s)
+    need_lo, need_hi = x[0] - a_grid[-1] - 2e-3, x[-1] + a_grid[-1] + 2e-3
+    if rp.x[0] > need_lo or rp.x[-1] < need_hi:
+        raise ValueError(
+            f"profile covers [{rp.x[0]:.4f}, {rp.x[-1]:.4f}] m but the "
+            f"passage needs [{need_lo:.4f}, {need_hi:.4f}] m (run-in, "
+            "evaluated bays, run-out and the patch half-length)")
+    r_tab, r1_tab, r2_tab = _filter_tables(rp, x, a_grid)
+
+    k0, dk, ta, tb, tch, tc11 = _hertz_tables(wheelset, contact,
+                                              numerics.curvature_floor)
+    g_mod = hz.shear_modulus(contact)
+    n0 = wheelset.static_load
+    f0 = wheelset.traction_per_wheel
+    a0 = float(co.alpha) * n0 ** (1 / 3)
+    b0 = float(co.beta) * n0 ** (1 / 3)
+    if f0 >= contact.friction * n0:
+        raise ValueError(
+            f"Wheelset.traction_per_wheel = {f0:g} N is not below the "
+            f"friction limit mu N = {contact.friction * n0:g} N: the wheel "
+            "would spin")
+    gamma0 = float(hz.creepage_from_force(f0, n0, a0, b0, contact))
+    head = track.rail.head_height if numerics.rail_surface_velocity else 0.0
+    return _Setup(
+        x=x, x_load=x_load, speed=speed, dt=numerics.dt,
+        dofs=np.ascontiguousarray(dofs),
+        nw=np.ascontiguousarray(nw), npsi=np.ascontiguousarray(npsi),
+        g_el=(element_flexibility(model, x_load) if numerics.enrich_elements
+              else np.zeros(x.size)),
+        a_grid=a_grid, r_tab=r_tab, r1_tab=r1_tab, r2_tab=r2_tab,
+        k0=k0, dk=dk, tab_alpha=ta, tab_beta=tb, tab_ch=tch, tab_c11=tc11,
+        p0=n0, torque=wheelset.driving_torque, mass=wheelset.wheel_mass,
+        inertia=wheelset.wheel_inertia, radius=wheelset.wheel_radius,
+        head=head, shear_modulus=g_mod, mu=contact.friction,
+        curv_floor=numerics.curvature_floor / wheelset.wheel_radius,
+        c_r2=1.0 if numerics.roughness_curvature else 0.0,
+        ch_fixed=(0.0 if numerics.curvature_in_stiffness
+                  else float(co.hertz_constant)),
+        n0=n0, f0=f0, gamma0=gamma0)
+
+
+def _filter_tables(profile, x, a_grid):
+    """Patch-filtered roughness, slope and curvature along the wheel path.
+
+    For each patch semi-axis of ``a_grid`` the filter of
+    :func:`railcorr.roughness.patch_filter` is applied on the profile's own
+    grid -- there it is a fixed set of weights, obtained from
+    ``patch_filter`` itself applied to a unit impulse, so the definition is
+    shared -- and the result is carried to the wheel positions by 4-point
+    (cubic) Lagrange interpolation, which also gives the slope and the
+    curvature (errors O(dx^4), O(dx^3), O(dx^2) for the smooth filtered
+    profile).
+
+    Returns
+    -------
+    r, r1, r2 : numpy.ndarray, shape (x.size, a_grid.size)
+        Filtered roughness (m), slope (-) and curvature (1/m).
+    """
+    dx = profile.dx
+    k_max = int(np.ceil(a_grid.max() / dx)) + 2
+    i0 = int(np.floor((x[0] - profile.x[0]) / dx)) - 2
+    i1 = int(np.floor((x[-1] - profile.x[0]) / dx)) + 4
+    if i0 - k_max < 0 or i1 + k_max > profile.x.size:
+        raise ValueError("profile too short for the patch filter near the "
+                         "ends of the wheel path")
+    seg = profile.r[i0 - k_max:i1 + k_max]
+    ximp = dx * np.arange(-2 * k_max - 2, 2 * k_max + 3)
+    impulse = rough.Profile(x=ximp, r=(np.abs(ximp) < 0.5 * dx).astype(float))
+    offsets = dx * np.arange(-k_max, k_max + 1)
+    rf = np.empty((i1 - i0, a_grid.size))
+    for j, a in enumerate(a_grid):
+        # weight of the profile sample at offset +k dx for a query at 0
+        w = rough.patch_filter(impulse, -offsets, a)
+        rf[:, j] = np.correlate(seg, w, mode="valid")
+    # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
+    s = (x - profile.x[0]) / dx - i0
+    i = np.floor(s).astype(np.intp)
+    t = (s - i)[:, None]
+    nodes = np.stack([rf[i - 1], rf[i], rf[i + 1], rf[i + 2]])
+    w0 = np.stack([-t * (t - 1) * (t - 2) / 6, (t + 1) * (t - 1) * (t - 2) / 2,
+                   -(t + 1) * t * (t - 2) / 2, (t + 1) * t * (t - 1) / 6])
+    w1 = np.stack([-(3 * t**2 - 6 * t + 2) / 6, (3 * t**2 - 4 * t - 1) / 2,
+                   -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6]) / dx
+    w2 = np.stack([-(t - 1), 3 * t - 2, -(3 * t - 1), t]) / dx**2
+    return [np.einsum("kna,kn->na", nodes, wk[..., 0]) for wk in (w0, w1, w2)]
+
+
+@functools.lru_cache(maxsize=1024)
+def _element_flexibility_table(rail, le, n=401):
+    """In-element static flexibility of the rail under a load, on [0, 1].
+
+    The FE interpolation of ``w`` inside an element cannot represent the
+    kink (shear) and the local bending that a point load causes between two
+    nodes.  What it misses is exactly the deflection under the load of the
+    element clamped at both nodes: computed here by splitting the element at
+    the load point into two IIE elements (nodally exact in statics) and
+    solving for the middle node.  Adding ``G(xi) N`` to the rail deflection
+    under the wheel removes the spurious force at the element-passing
+    frequency ``v / Le`` (a quasi-static enrichment, valid far below the
+    element's own local modes).
+
+    Returns
+    -------
+    numpy.ndarray, m/N
+        ``G`` at ``xi = linspace(0, 1, n)`` (zero at both ends).
+    """
+    xi = np.linspace(0.0, 1.0, n)
+    g = np.zeros(n)
+    ei, kga = rail.bending_stiffness, rail.shear_stiffness
+    # middle node (w, psi) of the two parts, ends clamped: Przemieniecki's
+    # closed-form stiffness, the blocks at the shared node
+    l1, l2 = xi[1:-1] * le, (1.0 - xi[1:-1]) * le
+    p1, p2 = 12 * ei / (kga * l1**2), 12 * ei / (kga * l2**2)
+    c1, c2 = ei / ((1 + p1) * l1**3), ei / ((1 + p2) * l2**3)
+    kww = 12 * (c1 + c2)
+    kwp = 6 * (c2 * l2 - c1 * l1)
+    kpp = c1 * (4 + p1) * l1**2 + c2 * (4 + p2) * l2**2
+    g[1:-1] = kpp / (kww * kpp - kwp**2)
+    return g
+
+
+def element_flexibility(model, x):
+    """In-element flexibility at wheel positions ``x``, m/N.
+
+    What the FE interpolation misses under a point load between two nodes
+    (:func:`_element_flexibility_table`), interpolated from a 401-point
+    table per element length.
+
+    One table per distinct element length (one on a regular track).
+    """
+    node_x = model.node_x
+    e = np.clip(np.searchsorted(node_x, x, side="right") - 1, 0,
+                node_x.size - 2)
+    le = node_x[e + 1] - node_x[e]
+    xi = np.clip((x - node_x[e]) / le, 0.0, 1.0)
+    key = np.round(le, 12)
+    out = np.empty(x.size)
+    for length in np.unique(key):
+        sel = key == length
+        table = _element_flexibility_table(model.track.rail, float(length))
+        out[sel] = np.interp(xi[sel], np.linspace(0.0, 1.0, table.size),
+                             table)
+    return out
+
+
+def _taper(profile, x0, length):
+    """The profile with its roughness faded in from ``x0`` over ``length``."""
+    if length <= 0:
+        return profile
+    s = np.clip((profile.x - x0) / length, 0.0, 1.0)
+    w = 0.5 - 0.5 * np.cos(np.pi * s)
+    return rough.Profile(x=profile.x, r=profile.r * w)
+
+
+def _quasi_static_start(S: _Setup, model):
+    """Track state of a load moving steadily through ``x_load[0]``.
+
+    Displacements: the static solution under the static wheel load and the
+    steady creep force; velocities: ``v`` times its derivative with respect
+    to the load position (zero for a fixed load).  Starting from this state
+    instead of rest removes the start-up transient of the lightly damped
+    first track resonance.
+
+    Returns
+    -------
+    u0, v0 : numpy.ndarray
+        Track displacements and velocities (free DOFs).
+    wheel_velocity : float, m/s
+        Vertical velocity of the rail under the wheel, which the wheel
+        shares at the start.
+    """
+    lu = _static_lu(model)
+    x0, x1 = S.x_load[0], S.x_load[1]
+    dofs, nw, npsi = model.rail_shape(np.array([x0, x1]))
+    g_el = S.g_el[:2]
+    u, w = [], []
+    for j in range(2):
+        f = np.zeros(model.n_dof)
+        np.add.at(f, dofs[j], nw[j] * S.n0 - S.head * npsi[j] * S.f0)
+        u.append(lu.solve(f))
+        w.append(float(nw[j] @ u[j][dofs[j]]) + g_el[j] * S.n0)
+    return u[0], (u[1] - u[0]) / S.dt, (w[1] - w[0]) / S.dt
+
+
+@functools.lru_cache(maxsize=8)
+def _static_lu_cached(track):
+    return spla.splu(trk.build(track).K.tocsc())
+
+
+def _static_lu(model):
+    return _static_lu_cached(model.track)

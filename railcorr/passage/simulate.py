@@ -1,0 +1,186 @@
+"""Simulate one driven wheelset passage in the time domain (paper Sects. 4, 6).
+
+A moving-mass model: half a driven wheelset (mass ``m``, polar inertia
+``J``, radius ``R``) rolls at constant speed ``v`` over the FE track of
+:mod:`railcorr.track`, loaded by half the axle load ``P0`` and driven by a
+constant torque ``T = F_traction R``.  With displacements positive downward
+(wheel ``z``, rail ``w``), roughness ``r`` positive up and ``x_w = x_0 + v t``:
+
+.. math::
+
+    m \\ddot z = P_0 - N, \\qquad J \\dot\\Omega = T - R F, \\qquad
+    \\mathbf M \\ddot{\\mathbf u} + \\mathbf C \\dot{\\mathbf u}
+    + \\mathbf K \\mathbf u = \\mathbf N_w(x_w)\\, N
+    - h\\,\\mathbf N_\\psi(x_w)\\, F,
+
+    N = C_H(\\kappa)\\, \\langle z - w(x_w) + \\tilde r(x_w) \\rangle^{3/2},
+    \\qquad F = F_{SHE}(\\gamma, N), \\qquad
+    \\gamma = \\frac{\\Omega R - v + h\\dot\\psi(x_w)}{v}.
+
+``N_w``/``N_psi`` are the rail's displacement/rotation shape functions,
+``tilde r`` the roughness averaged over the Hertz patch
+(:func:`railcorr.roughness.patch_filter`), ``kappa = 1/R - tilde r''`` the
+along-rail curvature that sets the patch, and ``h psi_dot`` the longitudinal
+velocity of the rail-head surface from the section rotation (positive in the
+direction of travel, :mod:`railcorr.track`), which enters the creepage and
+whose reaction ``-F`` acting at height ``h`` loads the rail rotation.  The
+wear after the passage follows from :mod:`railcorr.wear`.
+
+Two solvers integrate the same equations; they differ only in the track:
+
+``"reference"``
+    The full FE system, average-acceleration Newmark, a sparse LU of the
+    effective stiffness factorised once; plain Python, obviously correct.
+``"fast"``
+    Complex-mode superposition: the undamped modes below ``f_max_hz``
+    reduce the track, the non-proportional damping is kept by
+    diagonalising the reduced first-order system, and every complex mode is
+    advanced by its exact discrete-time update for a force varying
+    linearly over the step (first-order hold).  The static flexibility of
+    the truncated modes at the contact point is added back
+    (residual-flexibility correction).  The loop is compiled with numba.
+
+In both the wheel (a rigid mass and a rotor) is advanced with the exact
+first-order-hold update, and the contact force and creep force at the end
+of each step are solved implicitly (Newton on the Hertz law and the creep
+law, with the track's instantaneous flexibility).  The roughness under the
+patch uses the patch size of the previous step.
+
+References
+----------
+.. [1] Paper Sect. 4 (model, Fig. 2), Sect. 6 (wear), Table 1.
+.. [2] A. Igeland, Proc. IMechE F 210 (1996) 11-20; J.C.O. Nielsen and
+   A. Igeland, J. Sound Vib. 187 (1995) 825-839 (moving-mass model, modal
+   superposition with complex modes).
+.. [3] docs/model.md Sects. 3, 5 and 9 (conventions filled in where the paper is
+   silent).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from railcorr import checks
+from railcorr import roughness as rough
+from railcorr import track as trk
+from railcorr import wear as wr
+from railcorr.params import (CONTACT, WEAR, Contact, Track, Wear, Wheelset,
+                             kmh)
+from railcorr.passage.fast import _run_fast
+from railcorr.passage.reference import _run_reference
+from railcorr.passage.result import PassageResult
+from railcorr.passage.settings import Numerics, evaluation_window
+from railcorr.passage.setup import _prepare
+
+
+def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
+             speed_kmh: float | None = None, solver: str = "fast",
+             contact: Contact = CONTACT, wear: Wear = WEAR,
+             numerics: Numerics = Numerics(),
+             fixed_load_x_m: float | None = None) -> PassageResult:
+    """Simulate one driven wheelset passage and the wear it leaves.
+
+    Parameters
+    ----------
+    track : railcorr.params.Track
+    wheelset : railcorr.params.Wheelset
+    profile : railcorr.roughness.Profile
+        Roughness along the rail (m, positive up) in model coordinates,
+        covering the run-in, the evaluated bays and the run-out
+        (:func:`evaluation_window`); e.g. from
+        :func:`railcorr.roughness.synthesize` or a CSV.
+    speed_kmh : float, km/h, optional
+        Running speed; ``None`` takes ``wheelset.nominal_speed``.
+    solver : {"fast", "reference"}
+    contact : railcorr.params.Contact
+    wear : railcorr.params.Wear
+    numerics : Numerics
+    fixed_load_x_m : float, m, optional
+        Validation mode: the wheel load stays at this model position while
+        the roughness moves under it at the running speed (the linearised
+        frequency-domain models' "moving irregularity"); ``None`` (default)
+        is the moving-mass model.
+
+    Returns
+    -------
+    PassageResult
+
+    Notes
+    -----
+    The wheel starts at ``run_in_bays`` before the evaluated bays from the
+    static equilibrium of the track under the static wheel load and the
+    steady creep force, with the steady-state creepage; the roughness is
+    faded in over the first ``taper_bays`` of the run-in.  Loss of contact
+    gives ``N = 0`` and ``F = 0`` (counted in ``diagnostics``).
+    """
+    checks.choice("solver", solver, ("fast", "reference"))
+    checks.instance("track", track, Track)
+    checks.instance("wheelset", wheelset, Wheelset)
+    checks.instance("profile", profile, rough.Profile)
+    checks.instance("contact", contact, Contact)
+    checks.instance("wear", wear, Wear)
+    checks.instance("numerics", numerics, Numerics)
+    if speed_kmh is None:
+        speed = wheelset.nominal_speed
+    else:
+        speed = kmh(float(checks.number("speed_kmh", speed_kmh, 0, 500,
+                                        lo_open=True, unit="km/h")))
+    if (solver == "fast" and numerics.f_max_hz is not None
+            and not track.regular):
+        raise ValueError(
+            f"Numerics.f_max_hz = {numerics.f_max_hz!r} Hz: truncated modes "
+            "take their residual flexibility from one bay, which needs a "
+            "regular track; an irregular track (Track.sleeper_spacings) "
+            "needs f_max_hz = None (all modes)")
+    t_start = time.perf_counter()
+    if fixed_load_x_m is not None:
+        fixed_load_x_m = trk.build(track).position_x(float(fixed_load_x_m))
+    S = _prepare(track, wheelset, profile, speed, contact, numerics,
+                 fixed_load_x_m)
+    t_prep = time.perf_counter()
+    run = _run_fast if solver == "fast" else _run_reference
+    out, (lost, floored, outside, unconverged), info = run(S, track,
+                                                            numerics)
+    t_loop = time.perf_counter()
+    result = _finish(S, out, track, wheelset, contact, wear, numerics, solver)
+    result.diagnostics.update(
+        lost_contact_steps=int(lost), floored_curvature_steps=int(floored),
+        patch_outside_filter_table=int(outside),
+        unconverged_contact_steps=int(unconverged), steps=int(S.x.size - 1),
+        prepare_s=t_prep - t_start, loop_s=t_loop - t_prep,
+        total_s=time.perf_counter() - t_start, **info)
+    return result
+
+
+def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
+    N, F, gam, a, b, zw, w_r, us, r, r1, r2, kx = out
+    R = wheelset.wheel_radius
+    # contact-point speed v / (1 - R r''), with the same floor as Hertz
+    if numerics.contact_speed:
+        vc = S.speed / np.maximum(1.0 - R * r2, numerics.curvature_floor)
+    else:
+        vc = np.full(S.x.size, S.speed)
+    depth = wr.depth_rate(S.speed, F, gam, b, vc, wear)
+    n_avg = max(1, int(round(numerics.averaging_window / S.dt)))
+    depth_avg = wr.moving_mean(depth, n_avg)
+    x_wear = S.x.copy()
+    if numerics.contact_shift:
+        x_wear = x_wear + R * r1
+    x_wear = x_wear + wr.wear_offset(numerics.wear_offset, a, F, N,
+                                     contact.friction)
+    x_start, x_end = evaluation_window(track, numerics)
+    n_grid = int(round((x_end - x_start) / numerics.wear_dx))
+    grid = x_start + numerics.wear_dx * np.arange(n_grid)
+    depth_grid, reversals = wr.deposit(x_wear, depth_avg, grid)
+    res = PassageResult(
+        time=S.dt * np.arange(S.x.size), x=S.x, normal_force=N,
+        creep_force=F, creepage=gam, a=a, b=b, contact_speed=vc,
+        wheel_displacement=zw, rail_displacement=w_r,
+        rail_surface_velocity=us, roughness=r,
+        frictional_power=S.speed * F * gam, wear_x=grid,
+        wear_depth=depth_grid, speed=S.speed, track=track,
+        wheelset=wheelset, solver=solver, numerics=numerics)
+    res.diagnostics["wear_position_reversals"] = reversals
+    return res
