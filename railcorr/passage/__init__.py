@@ -28,6 +28,11 @@ from railcorr.passage.settings import (DT_MAX, DT_SHORTEST_WAVELENGTH,
 from railcorr.passage.setup import element_flexibility
 from railcorr.passage.simulate import simulate
 
+# the public classes name their public home (in messages, reprs, pickles)
+for _cls in (Case, Numerics, PassageResult):
+    _cls.__module__ = __name__
+del _cls
+
 __all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
            "startup_transient", "max_time_step", "DT_MAX",
            "DT_STEPS_PER_WAVELENGTH", "DT_SHORTEST_WAVELENGTH",
