@@ -1,0 +1,378 @@
+"""The compiled time loop (numba), and the step both solvers share.
+
+The fast solver's loop (:func:`_fast_loop`): complex-mode superposition of
+the track (paper Sect. 4; Igeland 1996, Nielsen and Igeland 1995), every
+complex mode advanced by its exact first-order-hold update, the residual
+flexibility of the truncated modes and the in-element flexibility added at
+the contact point.  The wheel and the contact at the end of each step, used
+by both solvers: the roughness under the patch and the Hertz coefficients
+at the along-rail curvature (:func:`_contact_inputs`), the implicit solution
+of the Hertz law and the Shen-Hedrick-Elkins creep law
+(:func:`_solve_contact`), the exact first-order-hold update of the wheel
+mass and rotor (:func:`_wheel_step`) and the store of one step's outputs.
+
+numba caches compiled functions per file and checks only that file's
+time stamp, so the loop and the functions it calls live in this one file:
+an edit to any of them recompiles all.  The creep law it calls is compiled
+in :mod:`railcorr.contact` (see the note there).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from railcorr import contact as hz
+
+try:  # the compiled kernel; without numba the fast solver runs interpreted
+    import numba
+    _njit = numba.njit(cache=True, fastmath=True)
+except ImportError:  # pragma: no cover
+    numba = None
+
+    def _njit(f):
+        return f
+
+
+@_njit
+def _interp_uniform(x0, dx, table, x):
+    """Linear interpolation in a table on a uniform grid (clamped)."""
+    s = (x - x0) / dx
+    n = table.shape[0]
+    if s <= 0.0:
+        return table[0]
+    if s >= n - 1:
+        return table[n - 1]
+    i = int(s)
+    f = s - i
+    return table[i] * (1.0 - f) + table[i + 1] * f
+
+
+# the creep law of railcorr.contact, compiled there
+_she = hz.creep_force_kernel
+_she_dn = hz.creep_force_kernel_dn
+
+
+@_njit
+def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
+                   n_guess, f_guess):
+    """Normal and creep force at the end of a step (2x2 Newton).
+
+    Unknowns: the approach ``d`` and the creep force ``F``, with
+
+        d = d0 - c_n N(d) - c_nf F,           N(d) = k_h max(d, 0)^1.5
+        F = F_SHE(gamma, kc_unit N^(2/3), mu N),
+        gamma = gam0 + c_gn N - c_g F,
+
+    ``c_n`` being the sum of the wheel's and the track's instantaneous
+    flexibilities.  Damped Newton from the previous step's state, with
+    backtracking; returns ``(N, F, converged)``.
+    """
+    d = (max(n_guess, 0.0) / k_h) ** (2.0 / 3.0)
+    f = f_guess
+    # fixed residual scales: approach and the friction limit of the last step
+    scale_d = max(abs(d0), d, 1e-9)
+    dpos = max(d0, 0.0)
+    scale_f = max(mu * n_guess, abs(f_guess), mu * k_h * dpos * math.sqrt(dpos),
+                  1.0)
+    for it in range(60):
+        dp = max(d, 0.0)
+        n = k_h * dp * math.sqrt(dp)
+        dn = 1.5 * k_h * math.sqrt(dp)
+        kc = kc_unit * n ** (2.0 / 3.0) if n > 0.0 else 0.0
+        lim = mu * n
+        g = gam0 + c_gn * n - c_g * f
+        fs, fg = _she(g, kc, lim)
+        fn = _she_dn(g, kc, lim, n)
+        r1 = d - d0 + c_n * n + c_nf * f
+        r2 = f - fs
+        err = abs(r1) / scale_d + abs(r2) / scale_f
+        if err < 1e-12:
+            return n, f, True
+        j11 = 1.0 + c_n * dn
+        j12 = c_nf
+        j21 = -(fg * c_gn + fn) * dn
+        j22 = 1.0 + fg * c_g
+        det = j11 * j22 - j12 * j21
+        if det == 0.0:
+            break
+        sd = (r1 * j22 - r2 * j12) / det
+        sf = (j11 * r2 - j21 * r1) / det
+        # backtracking on the scaled residual
+        t = 1.0
+        for _ in range(30):
+            d_new = d - t * sd
+            f_new = f - t * sf
+            dq = max(d_new, 0.0)
+            n2 = k_h * dq * math.sqrt(dq)
+            kc2 = kc_unit * n2 ** (2.0 / 3.0) if n2 > 0.0 else 0.0
+            g2 = gam0 + c_gn * n2 - c_g * f_new
+            fs2, _ = _she(g2, kc2, mu * n2)
+            e2 = (abs(d_new - d0 + c_n * n2 + c_nf * f_new) / scale_d
+                  + abs(f_new - fs2) / scale_f)
+            if e2 < err or t < 1e-6:
+                break
+            t *= 0.5
+        d = d_new
+        f = f_new
+    dp = max(d, 0.0)
+    n = k_h * dp * math.sqrt(dp)
+    if n <= 0.0:
+        return 0.0, 0.0, True
+    return n, f, False
+
+
+@_njit
+def _contact_inputs(i, a_prev, S_a_grid, r_tab, r1_tab, r2_tab, k0, dk,
+                    tab_alpha, tab_beta, tab_ch, tab_c11, radius, floor,
+                    c_r2, ch_fixed):
+    """Roughness under the patch and Hertz coefficients at step ``i``."""
+    na = S_a_grid.shape[0]
+    # locate a_prev in the (non-uniform) a grid
+    if a_prev <= S_a_grid[0]:
+        j, f, out = 0, 0.0, 1
+    elif a_prev >= S_a_grid[na - 1]:
+        j, f, out = na - 2, 1.0, 1
+    else:
+        j = 0
+        while S_a_grid[j + 1] < a_prev:
+            j += 1
+        f = (a_prev - S_a_grid[j]) / (S_a_grid[j + 1] - S_a_grid[j])
+        out = 0
+    r = r_tab[i, j] * (1 - f) + r_tab[i, j + 1] * f
+    r1 = r1_tab[i, j] * (1 - f) + r1_tab[i, j + 1] * f
+    r2 = r2_tab[i, j] * (1 - f) + r2_tab[i, j + 1] * f
+    kx = 1.0 / radius - c_r2 * r2
+    floored = 0
+    if kx < floor:
+        kx = floor
+        floored = 1
+    lk = math.log(kx)
+    alpha = _interp_uniform(k0, dk, tab_alpha, lk)
+    beta = _interp_uniform(k0, dk, tab_beta, lk)
+    if ch_fixed > 0.0:
+        ch = ch_fixed
+    else:
+        ch = _interp_uniform(k0, dk, tab_ch, lk)
+    c11 = _interp_uniform(k0, dk, tab_c11, lk)
+    return r, r1, r2, kx, alpha, beta, ch, c11, floored, out
+
+
+@_njit
+def _fast_loop(x, dt, speed, dofs, nw, npsi, elem, Gw, Gv, lam, Lin, Rw, Rv,
+               g_res, g_res_dx, spacing, x_ref, g_el,
+               a_grid, r_tab, r1_tab, r2_tab, k0, dk, tab_alpha, tab_beta,
+               tab_ch, tab_c11, p0, torque, mass, inertia, radius, head,
+               shear_mod, mu, curv_floor, c_r2, ch_fixed, n0, f0, gamma0, z0,
+               vw0, out):
+    """Time loop of the fast solver.
+
+    ``Rw`` and ``Rv`` come multiplied by the modes' weights (2 for a
+    conjugate pair).  Two passes over the complex modes per step: (A) the displacement and
+    rotation-velocity outputs of the predicted state at the element's four
+    DOFs (real parts of dot products); (B) once the contact forces are
+    known, the modal input ``p``, the end-of-step state ``z = wz + G1 p``
+    and its prediction for the next step, ``wz = e z + (G0 - G1) p``.  The
+    instantaneous flexibilities ``sum G1 R L`` are element tables
+    (``Gw``, ``Gv``: 4 x 4 per element), contracted with the shape
+    functions.
+    """
+    n_steps = x.shape[0]
+    k = lam.shape[0]
+    e = np.exp(lam * dt)
+    gam0_c = (e - 1.0) / lam
+    gam1 = (e - 1.0 - lam * dt) / (lam * lam * dt)
+    g0m1 = gam0_c - gam1
+    wz = np.zeros(k, dtype=np.complex128)    # predicted state for the step
+    cin = np.zeros(4)
+    dd = np.zeros(4, dtype=np.int64)
+
+    # ---- start: state z0, input at x[0] under the static load and creep
+    for j in range(4):
+        dd[j] = max(dofs[0, j], 0)
+        cin[j] = (nw[0, j] * n0 - head * npsi[0, j] * f0) if dofs[0, j] >= 0 \
+            else 0.0
+    w_r = 0.0
+    for j in range(4):
+        if dofs[0, j] < 0:
+            continue
+        sw = 0.0
+        for q in range(k):
+            sw += (Rw[dofs[0, j], q] * z0[q]).real
+        w_r += nw[0, j] * sw
+    for q in range(k):
+        p = (Lin[dd[0], q] * cin[0] + Lin[dd[1], q] * cin[1]
+             + Lin[dd[2], q] * cin[2] + Lin[dd[3], q] * cin[3])
+        wz[q] = e[q] * z0[q] + g0m1[q] * p
+    xb = (x[0] - x_ref) % spacing
+    gres = _interp_uniform(0.0, g_res_dx, g_res[0], xb) + g_el[0]
+    gres_pw = _interp_uniform(0.0, g_res_dx, g_res[1], xb)
+    gres_pp = _interp_uniform(0.0, g_res_dx, g_res[2], xb)
+    psi_res = gres_pw * n0 - head * gres_pp * f0
+    w_r += gres * n0 - head * gres_pw * f0
+    res = _contact_inputs(0, 0.0, a_grid, r_tab, r1_tab, r2_tab, k0, dk,
+                          tab_alpha, tab_beta, tab_ch, tab_c11, radius,
+                          curv_floor, c_r2, ch_fixed)
+    r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
+    d_static = (n0 / ch) ** (2.0 / 3.0)
+    zw = w_r + d_static - r
+    vw = vw0
+    omega = speed * (1.0 + gamma0) / radius
+    n_c = n0
+    f_c = f0
+    a_prev = alpha * n0 ** (1.0 / 3.0)
+    _store(out, 0, n_c, f_c, gamma0, a_prev, beta * n0 ** (1 / 3), zw, w_r,
+           0.0, r, r1, r2, kx)
+    lost = 0
+    floored = 0
+    outside = 0
+    unconverged = 0
+    for i in range(1, n_steps):
+        # -- pass A: outputs of the predicted state at the element's DOFs
+        for j in range(4):
+            dd[j] = max(dofs[i, j], 0)
+        sw0 = sw1 = sw2 = sw3 = 0.0
+        sv0 = sv1 = sv2 = sv3 = 0.0
+        rw0 = Rw[dd[0]]
+        rw1 = Rw[dd[1]]
+        rw2 = Rw[dd[2]]
+        rw3 = Rw[dd[3]]
+        rv0 = Rv[dd[0]]
+        rv1 = Rv[dd[1]]
+        rv2 = Rv[dd[2]]
+        rv3 = Rv[dd[3]]
+        for q in range(k):
+            zr = wz[q].real
+            zi = wz[q].imag
+            a0 = rw0[q]
+            a1 = rw1[q]
+            a2 = rw2[q]
+            a3 = rw3[q]
+            b0 = rv0[q]
+            b1 = rv1[q]
+            b2 = rv2[q]
+            b3 = rv3[q]
+            sw0 += a0.real * zr - a0.imag * zi
+            sw1 += a1.real * zr - a1.imag * zi
+            sw2 += a2.real * zr - a2.imag * zi
+            sw3 += a3.real * zr - a3.imag * zi
+            sv0 += b0.real * zr - b0.imag * zi
+            sv1 += b1.real * zr - b1.imag * zi
+            sv2 += b2.real * zr - b2.imag * zi
+            sv3 += b3.real * zr - b3.imag * zi
+        rw_z = (nw[i, 0] * sw0 + nw[i, 1] * sw1 + nw[i, 2] * sw2
+                + nw[i, 3] * sw3)
+        rv_z = (npsi[i, 0] * sv0 + npsi[i, 1] * sv1 + npsi[i, 2] * sv2
+                + npsi[i, 3] * sv3)
+        g_ww = 0.0
+        g_wf = 0.0
+        g_pw = 0.0
+        g_pf = 0.0
+        el = elem[i]
+        for j in range(4):
+            for l in range(4):
+                g_ww += nw[i, j] * Gw[el, j, l] * nw[i, l]
+                g_wf += nw[i, j] * Gw[el, j, l] * npsi[i, l]
+                g_pw += npsi[i, j] * Gv[el, j, l] * nw[i, l]
+                g_pf += npsi[i, j] * Gv[el, j, l] * npsi[i, l]
+        # residual (truncated modes, quasi-static) and in-element parts:
+        # w = rw_z + (g_ww + gres) N - head (g_wf + gres_pw) F
+        # psi_dot = rv_z + g_pw N - head g_pf F + d/dt(psi_res)
+        xb = (x[i] - x_ref) % spacing
+        gres = _interp_uniform(0.0, g_res_dx, g_res[0], xb) + g_el[i]
+        gres_pw = _interp_uniform(0.0, g_res_dx, g_res[1], xb)
+        gres_pp = _interp_uniform(0.0, g_res_dx, g_res[2], xb)
+        res = _contact_inputs(i, a_prev, a_grid, r_tab, r1_tab, r2_tab, k0,
+                              dk, tab_alpha, tab_beta, tab_ch, tab_c11,
+                              radius, curv_floor, c_r2, ch_fixed)
+        r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
+        floored += res[8]
+        outside += res[9]
+        n_c, f_c, zw, vw, omega, gam, w_r, psid, ok = _wheel_step(
+            dt, speed, zw, vw, omega, n_c, f_c, rw_z, g_ww + gres,
+            -head * (g_wf + gres_pw), rv_z - psi_res / dt,
+            g_pw + gres_pw / dt, -head * (g_pf + gres_pp / dt), r, ch, alpha,
+            beta, c11, shear_mod, mu, p0, torque, mass, inertia, radius, head)
+        psi_res = gres_pw * n_c - head * gres_pp * f_c
+        # -- pass B: modal input p at the end of the step; the state at the
+        #    end of this step, z = wz + G1 p, predicted on to the next one
+        for j in range(4):
+            cin[j] = (nw[i, j] * n_c - head * npsi[i, j] * f_c) \
+                if dofs[i, j] >= 0 else 0.0
+        c0 = cin[0]
+        c1 = cin[1]
+        c2 = cin[2]
+        c3 = cin[3]
+        l0 = Lin[dd[0]]
+        l1 = Lin[dd[1]]
+        l2 = Lin[dd[2]]
+        l3 = Lin[dd[3]]
+        for q in range(k):
+            p = l0[q] * c0 + l1[q] * c1 + l2[q] * c2 + l3[q] * c3
+            wz[q] = e[q] * (wz[q] + gam1[q] * p) + g0m1[q] * p
+        a_prev = _end_of_step(out, i, n_c, f_c, gam, alpha, beta, zw, w_r,
+                              head * psid, r, r1, r2, kx)
+        lost += n_c <= 0.0
+        unconverged += not ok
+    return lost, floored, outside, unconverged
+
+
+@_njit
+def _end_of_step(out, i, n_c, f_c, gam, alpha, beta, zw, w_r, us, r, r1, r2,
+                 kx):
+    """Store step ``i`` and return the patch semi-axis for the next step."""
+    n_pos = max(n_c, 0.0)
+    a = alpha * n_pos ** (1.0 / 3.0)
+    _store(out, i, n_c, f_c, gam, a, beta * n_pos ** (1.0 / 3.0), zw, w_r,
+           us, r, r1, r2, kx)
+    return a
+
+
+@_njit
+def _store(out, i, n_c, f_c, gam, a, b, zw, w_r, us, r, r1, r2, kx):
+    out[0, i] = n_c
+    out[1, i] = f_c
+    out[2, i] = gam
+    out[3, i] = a
+    out[4, i] = b
+    out[5, i] = zw
+    out[6, i] = w_r
+    out[7, i] = us
+    out[8, i] = r
+    out[9, i] = r1
+    out[10, i] = r2
+    out[11, i] = kx
+
+
+@_njit
+def _wheel_step(dt, speed, zw, vw, omega, n_prev, f_prev, w_star, c_ww,
+                c_wf, p_star, c_pw, c_pf, r, ch, alpha, beta, c11, shear_mod,
+                mu, p0, torque, mass, inertia, radius, head):
+    """Advance the wheel and solve the contact at the end of one step.
+
+    Rail at the end of the step: ``w = w_star + c_ww N + c_wf F`` and
+    ``psi_dot = p_star + c_pw N + c_pf F``.  Wheel: exact first-order-hold
+    update of a free mass and a free rotor.
+    """
+    f_prev_v = p0 - n_prev
+    z_star = zw + dt * vw + dt * dt / mass * (f_prev_v / 3.0 + p0 / 6.0)
+    cz = dt * dt / (6.0 * mass)
+    om_star = omega + dt / (2.0 * inertia) * (2.0 * torque - radius * f_prev)
+    c_om = dt * radius / (2.0 * inertia)
+    # approach d = z - w + r = d0 - (cz + c_ww) N - c_wf F
+    d0 = z_star - w_star + r
+    # creepage = (R Omega - v + head psi_dot) / v
+    gam0 = (radius * om_star - speed + head * p_star) / speed
+    c_g = (radius * c_om - head * c_pf) / speed
+    c_gn = head * c_pw / speed
+    kc_unit = shear_mod * alpha * beta * c11
+    n_c, f_c, ok = _solve_contact(d0, cz + c_ww, c_wf, gam0, c_g, c_gn, ch,
+                                  kc_unit, mu, n_prev, f_prev)
+    zw_new = z_star - cz * n_c
+    vw_new = vw + dt / (2.0 * mass) * (2.0 * p0 - n_prev - n_c)
+    om_new = om_star - c_om * f_c
+    w_r = w_star + c_ww * n_c + c_wf * f_c
+    psid = p_star + c_pw * n_c + c_pf * f_c
+    gam = (radius * om_new - speed + head * psid) / speed
+    return n_c, f_c, zw_new, vw_new, om_new, gam, w_r, psid, ok
