@@ -12,7 +12,7 @@ import numpy as np
 
 from railcorr import track as trk
 from railcorr.params import Track
-from railcorr.passage.kernel import _fast_loop
+from railcorr.passage.kernel import _fast_loop, _Path, _Start, _TrackModes
 from railcorr.passage.modes import _element_tables, _modes, complex_modes
 from railcorr.passage.settings import Numerics
 from railcorr.passage.setup import _quasi_static_start, _Setup
@@ -29,13 +29,15 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     mv0 = md.shapes.T @ (model.M @ v0)
     z0 = cm.Vinv @ np.concatenate([mu0, mv0])
     elem, Gw, Gv = _element_tables(S.dofs, cm, S.dt)
-    counts = _fast_loop(
-        S.x_load, S.dt, S.speed, S.dofs, S.nw, S.npsi, elem, Gw, Gv, cm.lam,
-        cm.Lin, cm.Rw_weighted, cm.Rv_weighted, cm.g_res,
-        cm.g_res_x[1] - cm.g_res_x[0], cm.spacing,
-        model.centre_sleeper_x, S.g_el, S.a_grid, S.r_tab, S.r1_tab, S.r2_tab, S.k0,
-        S.dk, S.tab_alpha, S.tab_beta, S.tab_ch, S.tab_c11, S.p0, S.torque,
-        S.mass, S.inertia, S.radius, S.head, S.shear_modulus, S.mu,
-        S.curv_floor, S.c_r2, S.ch_fixed, S.n0, S.f0, S.gamma0,
-        np.ascontiguousarray(z0), vw0, out)
+    path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs, nw=S.nw,
+                 npsi=S.npsi, g_el=S.g_el)
+    modes = _TrackModes(
+        lam=cm.lam, Lin=cm.Lin, Rw=cm.Rw_weighted, Rv=cm.Rv_weighted,
+        elem=elem, Gw=Gw, Gv=Gv, g_res=cm.g_res,
+        g_res_dx=cm.g_res_x[1] - cm.g_res_x[0], spacing=cm.spacing,
+        x_ref=model.centre_sleeper_x)
+    start = _Start(n0=S.n0, f0=S.f0, gamma0=S.gamma0, vw0=vw0)
+    counts = _fast_loop(path, modes, np.ascontiguousarray(z0),
+                        S.patch_roughness(), S.hertz_tables(), S.wheel(),
+                        start, out)
     return out, counts, {"modes": cm.n_modes}

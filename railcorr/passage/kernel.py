@@ -20,6 +20,7 @@ in :mod:`railcorr.contact` (see the note there).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -33,6 +34,98 @@ except ImportError:  # pragma: no cover
 
     def _njit(f):
         return f
+
+
+# --------------------------------------------------------------------------
+# The kernel's arguments, in named groups (numba compiles namedtuples)
+# --------------------------------------------------------------------------
+
+class _Path(NamedTuple):
+    """Where the load acts on the rail at the end of each step."""
+
+    x: np.ndarray        # (n,) load position, m
+    dt: float            # time step, s
+    speed: float         # train speed v, m/s
+    dofs: np.ndarray     # (n, 4) rail DOFs of the element under the load
+    nw: np.ndarray       # (n, 4) displacement shape functions N_w
+    npsi: np.ndarray     # (n, 4) rotation shape functions N_psi
+    g_el: np.ndarray     # (n,) in-element flexibility, m/N
+
+
+class _TrackModes(NamedTuple):
+    """The track reduced to complex modes (:mod:`railcorr.passage.modes`)."""
+
+    lam: np.ndarray      # (k,) eigenvalues
+    Lin: np.ndarray      # (n_dof, k) modal input per DOF
+    Rw: np.ndarray       # (n_dof, k) displacement output, times the weight
+    Rv: np.ndarray       # (n_dof, k) velocity output, times the weight
+    elem: np.ndarray     # (n,) row of the element tables at each step
+    Gw: np.ndarray       # (n_el, 4, 4) instantaneous flexibility: w
+    Gv: np.ndarray       # (n_el, 4, 4) and psi_dot, per force
+    g_res: np.ndarray    # (3, m) residual flexibility over one bay
+    g_res_dx: float      # its spacing, m
+    spacing: float       # bay length, m
+    x_ref: float         # the bay's origin (a sleeper), m
+
+
+class _PatchRoughness(NamedTuple):
+    """Patch-filtered roughness along the path, per patch semi-axis."""
+
+    a_grid: np.ndarray   # (n_a,) semi-axes a, m
+    r: np.ndarray        # (n, n_a) filtered roughness, m
+    r1: np.ndarray       # (n, n_a) its slope
+    r2: np.ndarray       # (n, n_a) its curvature, 1/m
+
+
+class _HertzTables(NamedTuple):
+    """Hertz coefficients over ln(along-rail curvature), uniform grid."""
+
+    log_k0: float        # grid start, ln(1/m)
+    log_dk: float        # grid step
+    alpha: np.ndarray    # a = alpha N^(1/3)
+    beta: np.ndarray     # b = beta N^(1/3)
+    ch: np.ndarray       # C_H, N = C_H d^(3/2)
+    c11: np.ndarray      # Kalker's C11
+    curv_floor: float    # floor of the along-rail curvature, 1/m
+    c_r2: float          # 1: roughness curvature enters, 0: not
+    ch_fixed: float      # > 0: C_H held at this value
+
+
+class _Wheel(NamedTuple):
+    """Half the driven wheelset, the rail head and the friction."""
+
+    p0: float            # static load P0, N
+    torque: float        # driving torque T, N m
+    mass: float          # m, kg
+    inertia: float       # J, kg m^2
+    radius: float        # R, m
+    head: float          # h (or 0: no rail-surface velocity), m
+    shear_modulus: float  # G, Pa
+    mu: float            # friction coefficient
+
+
+class _Start(NamedTuple):
+    """The steady state the passage starts from."""
+
+    n0: float            # normal force, N
+    f0: float            # creep force, N
+    gamma0: float        # creepage
+    vw0: float           # vertical velocity of the wheel (and rail), m/s
+
+
+class _RailAtWheel(NamedTuple):
+    """The rail under the wheel at the end of the step, linear in N and F.
+
+    ``w = w_star + c_ww N + c_wf F``,
+    ``psi_dot = p_star + c_pw N + c_pf F``.
+    """
+
+    w_star: float
+    c_ww: float
+    c_wf: float
+    p_star: float
+    c_pw: float
+    c_pf: float
 
 
 @_njit
@@ -124,10 +217,16 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
 
 
 @_njit
-def _contact_inputs(i, a_prev, S_a_grid, r_tab, r1_tab, r2_tab, k0, dk,
-                    tab_alpha, tab_beta, tab_ch, tab_c11, radius, floor,
-                    c_r2, ch_fixed):
-    """Roughness under the patch and Hertz coefficients at step ``i``."""
+def _contact_inputs(i, a_prev, roughness, hertz, radius):
+    """Roughness under the patch and Hertz coefficients at step ``i``.
+
+    ``roughness`` (:class:`_PatchRoughness`) at the patch semi-axis
+    ``a_prev`` of the last step; ``hertz`` (:class:`_HertzTables`) at the
+    along-rail curvature ``1/R - r''``.
+    """
+    S_a_grid, r_tab, r1_tab, r2_tab = roughness
+    (k0, dk, tab_alpha, tab_beta, tab_ch, tab_c11, floor, c_r2,
+     ch_fixed) = hertz
     na = S_a_grid.shape[0]
     # locate a_prev in the (non-uniform) a grid
     if a_prev <= S_a_grid[0]:
@@ -160,13 +259,14 @@ def _contact_inputs(i, a_prev, S_a_grid, r_tab, r1_tab, r2_tab, k0, dk,
 
 
 @_njit
-def _fast_loop(x, dt, speed, dofs, nw, npsi, elem, Gw, Gv, lam, Lin, Rw, Rv,
-               g_res, g_res_dx, spacing, x_ref, g_el,
-               a_grid, r_tab, r1_tab, r2_tab, k0, dk, tab_alpha, tab_beta,
-               tab_ch, tab_c11, p0, torque, mass, inertia, radius, head,
-               shear_mod, mu, curv_floor, c_r2, ch_fixed, n0, f0, gamma0, z0,
-               vw0, out):
+def _fast_loop(path, modes, z0, roughness, hertz, wheel, start, out):
     """Time loop of the fast solver.
+
+    The wheel runs along ``path`` (:class:`_Path`) over the track of
+    ``modes`` (:class:`_TrackModes`, complex-mode state ``z0`` at the
+    start), with the roughness and the Hertz tables of ``roughness`` and
+    ``hertz``, the ``wheel`` (:class:`_Wheel`) starting from ``start``
+    (:class:`_Start`); the outputs of every step go in ``out`` (12 rows).
 
     ``Rw`` and ``Rv`` come multiplied by the modes' weights (2 for a
     conjugate pair).  Two passes over the complex modes per step: (A) the displacement and
@@ -178,6 +278,10 @@ def _fast_loop(x, dt, speed, dofs, nw, npsi, elem, Gw, Gv, lam, Lin, Rw, Rv,
     (``Gw``, ``Gv``: 4 x 4 per element), contracted with the shape
     functions.
     """
+    x, dt, speed, dofs, nw, npsi, g_el = path
+    lam, Lin, Rw, Rv, elem, Gw, Gv, g_res, g_res_dx, spacing, x_ref = modes
+    radius, head = wheel.radius, wheel.head
+    n0, f0, gamma0, vw0 = start
     n_steps = x.shape[0]
     k = lam.shape[0]
     e = np.exp(lam * dt)
@@ -211,9 +315,7 @@ def _fast_loop(x, dt, speed, dofs, nw, npsi, elem, Gw, Gv, lam, Lin, Rw, Rv,
     gres_pp = _interp_uniform(0.0, g_res_dx, g_res[2], xb)
     psi_res = gres_pw * n0 - head * gres_pp * f0
     w_r += gres * n0 - head * gres_pw * f0
-    res = _contact_inputs(0, 0.0, a_grid, r_tab, r1_tab, r2_tab, k0, dk,
-                          tab_alpha, tab_beta, tab_ch, tab_c11, radius,
-                          curv_floor, c_r2, ch_fixed)
+    res = _contact_inputs(0, 0.0, roughness, hertz, radius)
     r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
     d_static = (n0 / ch) ** (2.0 / 3.0)
     zw = w_r + d_static - r
@@ -283,17 +385,19 @@ def _fast_loop(x, dt, speed, dofs, nw, npsi, elem, Gw, Gv, lam, Lin, Rw, Rv,
         gres = _interp_uniform(0.0, g_res_dx, g_res[0], xb) + g_el[i]
         gres_pw = _interp_uniform(0.0, g_res_dx, g_res[1], xb)
         gres_pp = _interp_uniform(0.0, g_res_dx, g_res[2], xb)
-        res = _contact_inputs(i, a_prev, a_grid, r_tab, r1_tab, r2_tab, k0,
-                              dk, tab_alpha, tab_beta, tab_ch, tab_c11,
-                              radius, curv_floor, c_r2, ch_fixed)
+        res = _contact_inputs(i, a_prev, roughness, hertz, radius)
         r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
         floored += res[8]
         outside += res[9]
+        rail = _RailAtWheel(
+            w_star=rw_z, c_ww=g_ww + gres, c_wf=-head * (g_wf + gres_pw),
+            p_star=rv_z - psi_res / dt, c_pw=g_pw + gres_pw / dt,
+            c_pf=-head * (g_pf + gres_pp / dt))
         n_c, f_c, zw, vw, omega, gam, w_r, psid, ok = _wheel_step(
-            dt, speed, zw, vw, omega, n_c, f_c, rw_z, g_ww + gres,
-            -head * (g_wf + gres_pw), rv_z - psi_res / dt,
-            g_pw + gres_pw / dt, -head * (g_pf + gres_pp / dt), r, ch, alpha,
-            beta, c11, shear_mod, mu, p0, torque, mass, inertia, radius, head)
+            dt, speed, zw, vw, omega, n_c, f_c, rail.w_star, rail.c_ww,
+            rail.c_wf, rail.p_star, rail.c_pw, rail.c_pf, r, ch, alpha,
+            beta, c11, wheel.shear_modulus, wheel.mu, wheel.p0, wheel.torque,
+            wheel.mass, wheel.inertia, radius, head)
         psi_res = gres_pw * n_c - head * gres_pp * f_c
         # -- pass B: modal input p at the end of the step; the state at the
         #    end of this step, z = wz + G1 p, predicted on to the next one

@@ -13,10 +13,10 @@ import scipy.sparse.linalg as spla
 
 from railcorr import track as trk
 from railcorr.params import Track
+from railcorr.passage.kernel import (_contact_inputs, _end_of_step, _store,
+                                     _wheel_step)
 from railcorr.passage.settings import Numerics
 from railcorr.passage.setup import _quasi_static_start, _Setup
-from railcorr.passage.kernel import (_contact_inputs, _end_of_step, _store,
-                                   _wheel_step)
 
 
 def _run_reference(S: _Setup, track: Track, numerics: Numerics):
@@ -31,10 +31,8 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
     # quasi-static start (as the fast solver), consistent acceleration
     u, v, vw0 = _quasi_static_start(S, model)
     a = spla.splu(M.tocsc()).solve(-(C @ v))
-    res = _contact_inputs(0, 0.0, S.a_grid, S.r_tab, S.r1_tab, S.r2_tab,
-                          S.k0, S.dk, S.tab_alpha, S.tab_beta, S.tab_ch,
-                          S.tab_c11, S.radius, S.curv_floor, S.c_r2,
-                          S.ch_fixed)
+    roughness, hertz = S.patch_roughness(), S.hertz_tables()
+    res = _contact_inputs(0, 0.0, roughness, hertz, S.radius)
     r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
     w_r = float(S.nw[0] @ u[S.dofs[0]]) + S.g_el[0] * S.n0
     zw = w_r + (S.n0 / ch) ** (2 / 3) - r
@@ -62,10 +60,7 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
         p_star = npsi @ ((2 / dt) * (us[dofs] - u[dofs]) - v[dofs])
         c_pw = (2 / dt) * (npsi @ un[dofs])
         c_pm = (2 / dt) * (npsi @ um[dofs])
-        res = _contact_inputs(i, a_prev, S.a_grid, S.r_tab, S.r1_tab,
-                              S.r2_tab, S.k0, S.dk, S.tab_alpha, S.tab_beta,
-                              S.tab_ch, S.tab_c11, S.radius, S.curv_floor,
-                              S.c_r2, S.ch_fixed)
+        res = _contact_inputs(i, a_prev, roughness, hertz, S.radius)
         r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
         floored += res[8]
         outside += res[9]

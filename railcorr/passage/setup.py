@@ -21,6 +21,7 @@ import scipy.sparse.linalg as spla
 from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
+from railcorr.passage.kernel import _HertzTables, _PatchRoughness, _Wheel
 from railcorr.passage.settings import (_check_time_step, contact_period,
                                        evaluation_window)
 
@@ -59,6 +60,26 @@ class _Setup:
     n0: float                # static normal force, N
     f0: float                # steady creep force, N
     gamma0: float            # steady creepage
+
+    def patch_roughness(self) -> _PatchRoughness:
+        """The filtered-roughness tables, grouped for the kernel."""
+        return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab,
+                               r1=self.r1_tab, r2=self.r2_tab)
+
+    def hertz_tables(self) -> _HertzTables:
+        """The Hertz tables and their switches, grouped for the kernel."""
+        return _HertzTables(
+            log_k0=self.k0, log_dk=self.dk, alpha=self.tab_alpha,
+            beta=self.tab_beta, ch=self.tab_ch, c11=self.tab_c11,
+            curv_floor=self.curv_floor, c_r2=self.c_r2,
+            ch_fixed=self.ch_fixed)
+
+    def wheel(self) -> _Wheel:
+        """The wheel, the rail head and the friction, for the kernel."""
+        return _Wheel(p0=self.p0, torque=self.torque, mass=self.mass,
+                      inertia=self.inertia, radius=self.radius,
+                      head=self.head, shear_modulus=self.shear_modulus,
+                      mu=self.mu)
 
 
 def _hertz_tables(wheelset, contact, floor):
