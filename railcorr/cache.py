@@ -36,19 +36,18 @@ all go through :func:`cached_table`.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import hashlib
 import io
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from railcorr import roughness as rough
+from railcorr._atomic import atomic_output, atomic_write
 from railcorr.data import SOURCE_DATA_DIR
 
 __all__ = ["RESULTS_DIR", "results_dir", "plain", "parameter_hash", "atomic_output",
@@ -112,57 +111,6 @@ def parameter_hash(record: dict) -> str:
     """SHA-256 of the canonical JSON of a parameter record."""
     text = json.dumps(record, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-@contextlib.contextmanager
-def atomic_output(path):
-    """A temporary path that replaces ``path`` when the block succeeds.
-
-    For writers that want a file name (``fig.savefig(tmp)``): the
-    temporary file sits in the same folder, keeps ``path``'s suffix (so a
-    writer can infer the format from it) and is moved into place with
-    :func:`os.replace` -- a reader sees the old file or the whole new one,
-    never half a file; on an error the temporary file is removed and
-    ``path`` is left as it was.
-
-    Examples
-    --------
-    >>> with atomic_output("fig.png") as tmp:        # doctest: +SKIP
-    ...     fig.savefig(tmp)
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
-                               suffix=f".tmp{path.suffix}")
-    os.close(fd)
-    try:
-        yield Path(tmp)
-        os.chmod(tmp, _new_file_mode())        # mkstemp makes it 0600
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def atomic_write(path, data: str | bytes) -> Path:
-    """Write a file so that it is either whole or absent.
-
-    ``str`` is written as UTF-8, ``bytes`` as they are (through
-    :func:`atomic_output`); returns the path.
-    """
-    path = Path(path)
-    raw = data.encode("utf-8") if isinstance(data, str) else bytes(data)
-    with atomic_output(path) as tmp:
-        tmp.write_bytes(raw)
-    return path
-
-
-def _new_file_mode() -> int:
-    """Permissions ``open()`` would give a new file (0666 less the umask)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
 
 
 def exact_bands(table: pd.DataFrame) -> pd.DataFrame:

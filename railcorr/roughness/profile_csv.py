@@ -10,11 +10,11 @@ from __future__ import annotations
 import csv
 import math
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from railcorr._atomic import atomic_output
 from railcorr.roughness.profile import Profile, _grid_problem
 
 
@@ -140,25 +140,10 @@ def write_profile_csv(profile: Profile, path: str | os.PathLike,
             "in um (positive = rail surface higher)"]
     if comment:
         head += [f"# {line}" for line in str(comment).splitlines()]
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name,
-                               suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+    with atomic_output(path) as tmp:
+        with open(tmp, "w", encoding="utf-8", newline="") as fh:
             fh.write("\n".join(head) + "\n")
             fh.write(",".join(_CSV_COLUMNS) + "\n")
             np.savetxt(fh, np.column_stack([profile.x, profile.r * 1e6]),
                        fmt="%.17g", delimiter=",")
-        os.chmod(tmp, _new_file_mode())     # mkstemp makes it 0600
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
     return path
-
-
-def _new_file_mode() -> int:
-    """Permissions ``open()`` would give a new file (0666 less the umask)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
