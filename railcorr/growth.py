@@ -234,7 +234,7 @@ def _class_depth(args):
     track, t, x, r, per_step, wide, contact, wear, m = args
     res = psg.simulate(track, t.wheelset, rough.Profile(x=x, r=r),
                        speed_kmh=t.speed_kmh, contact=contact, wear=wear,
-                       numerics=wide)
+                       numerics=wide, validity=None)   # the step checks
     diag = {k: int(v) for k, v in res.diagnostics.items()
             if k.endswith(("_steps", "_table", "_reversals"))}
     diag["passage_steps"] = int(res.diagnostics["steps"])

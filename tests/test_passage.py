@@ -7,6 +7,7 @@ least six bays from the clamped ends).
 """
 
 import dataclasses
+import warnings
 
 import numpy as np
 import pytest
@@ -15,6 +16,7 @@ from railcorr import contact as hz
 from railcorr import params, passage
 from railcorr import roughness as rough
 from railcorr import track as trk
+from railcorr.validity import RailcorrWarning
 
 TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
 WHEEL = params.ICM3_PASSENGER
@@ -277,7 +279,8 @@ def test_without_enrichment_the_artefact_is_large():
 
 def test_loss_of_contact_is_handled_and_reported():
     prof = _rough(TRACK, scale=20.0)   # a corrugated rail: ~ +26 dB
-    res = passage.simulate(TRACK, WHEEL, prof, numerics=SHORT)
+    with pytest.warns(RailcorrWarning, match="lost_contact_steps [1-9]"):
+        res = passage.simulate(TRACK, WHEEL, prof, numerics=SHORT)
     assert res.diagnostics["lost_contact_steps"] > 0
     assert res.diagnostics["unconverged_contact_steps"] == 0
     assert np.all(res.normal_force >= 0)
@@ -286,6 +289,18 @@ def test_loss_of_contact_is_handled_and_reported():
     lost = res.normal_force == 0
     assert np.all(res.creep_force[lost] == 0)
     assert np.all(res.wear_depth >= 0)
+
+
+def test_a_passage_inside_validity_does_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RailcorrWarning)
+        res = passage.simulate(TRACK, WHEEL, _rough(TRACK), numerics=SHORT)
+    assert res.diagnostics["lost_contact_steps"] == 0
+    # the check can be left to the caller (a growth step checks its own)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RailcorrWarning)
+        passage.simulate(TRACK, WHEEL, _rough(TRACK, scale=20.0),
+                         numerics=SHORT, validity=None)
 
 
 def test_same_input_same_result(rough_runs):

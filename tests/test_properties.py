@@ -269,7 +269,7 @@ def test_linear_wear_transfer_is_finite(speed, pad_k, wheelset):
     t = dataclasses.replace(SMALL,
                             pad=dataclasses.replace(SMALL.pad, stiffness=pad_k))
     w = linear.wear_transfer(t, wheelset, speed, n_positions=2)
-    assert np.isfinite(w.to_numpy(dtype=float)).all()
+    assert np.isfinite(w.to_numpy(dtype=complex)).all()
 
 
 LEVELS = st.lists(st.floats(-40.0, 40.0), min_size=11, max_size=11)

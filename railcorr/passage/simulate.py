@@ -59,6 +59,7 @@ References
 from __future__ import annotations
 
 import time
+import warnings
 
 import numpy as np
 
@@ -73,13 +74,15 @@ from railcorr.passage.reference import _run_reference
 from railcorr.passage.result import PassageResult
 from railcorr.passage.settings import Numerics, evaluation_window
 from railcorr.passage.setup import _prepare
+from railcorr.validity import VALIDITY, RailcorrWarning, Validity, step_verdict
 
 
 def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
              speed_kmh: float | None = None, solver: str = "fast",
              contact: Contact = CONTACT, wear: Wear = WEAR,
              numerics: Numerics = Numerics(),
-             fixed_load_x_m: float | None = None) -> PassageResult:
+             fixed_load_x_m: float | None = None,
+             validity: Validity | None = VALIDITY) -> PassageResult:
     """Simulate one driven wheelset passage and the wear it leaves.
 
     Parameters
@@ -102,6 +105,14 @@ def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
         the roughness moves under it at the running speed (the linearised
         frequency-domain models' "moving irregularity"); ``None`` (default)
         is the moving-mass model.
+    validity : railcorr.validity.Validity or None
+        The model's range of validity: a passage whose counts of lost
+        contact, unconverged contact solves, floored curvatures, patches
+        outside the filter table or wear-position folds exceed its
+        thresholds emits a :class:`railcorr.validity.RailcorrWarning`
+        naming them (the result is returned as computed, nothing is
+        clipped).  ``None``: no check (a growth step checks its passages
+        itself).
 
     Returns
     -------
@@ -122,6 +133,8 @@ def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
     checks.instance("contact", contact, Contact)
     checks.instance("wear", wear, Wear)
     checks.instance("numerics", numerics, Numerics)
+    if validity is not None:
+        checks.instance("validity", validity, Validity)
     if speed_kmh is None:
         speed = wheelset.nominal_speed
     else:
@@ -151,7 +164,22 @@ def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
         unconverged_contact_steps=int(unconverged), steps=int(S.x.size - 1),
         prepare_s=t_prep - t_start, loop_s=t_loop - t_prep,
         total_s=time.perf_counter() - t_start, **info)
+    if validity is not None:
+        _warn_outside(result, validity)
     return result
+
+
+def _warn_outside(result: PassageResult, validity: Validity):
+    """A :class:`RailcorrWarning` naming the counts outside ``validity``."""
+    steps = result.diagnostics["steps"]
+    broken = step_verdict([dict(result.diagnostics, passage_steps=steps)],
+                          validity)
+    if broken:
+        counts = ", ".join(f"{k} {v}" for k, v in broken.items())
+        warnings.warn(RailcorrWarning(
+            f"the passage left the model's range of validity: {counts} of "
+            f"{steps} time steps (thresholds: railcorr.validity)"),
+            stacklevel=3)
 
 
 def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
