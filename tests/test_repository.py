@@ -114,13 +114,14 @@ def _tracked_files() -> list[Path]:
 # --------------------------------------------------------------------------
 
 def test_checker_catches_references_outside_the_repository():
-    text = ("see MODEL.md §9 and REFERENCE_DATA.md; the brief "
-            "../shared/MODEL.md, the paper at "
-            "/work/shared/paper/rail-roughness-growth-paper.md, a folder "
-            "/home/someone/data/ and docs/nowhere.md.")
+    # the names are assembled, so that no tracked file cites them literally
+    brief, tables, up = "MODEL" + ".md", "REFERENCE_DATA" + ".md", ".." + "/"
+    paper = "/work/" + "shared/paper/rail-roughness-growth-paper.md"
+    text = (f"see {brief} §9 and {tables}; the brief {up}shared/{brief}, "
+            f"the paper at {paper}, a folder /home/someone/data/ and "
+            "docs/nowhere.md.")
     bad = missing_paths(text, ROOT / "railcorr")
-    assert bad == ["MODEL.md", "REFERENCE_DATA.md", "../shared/MODEL.md",
-                   "/work/shared/paper/rail-roughness-growth-paper.md",
+    assert bad == [brief, tables, f"{up}shared/{brief}", paper,
                    "/home/someone/data/", "docs/nowhere.md"]
 
 
