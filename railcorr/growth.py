@@ -411,21 +411,33 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
         pool.close()
 
 
+def _open_executor(executor, tracks, numerics, n_jobs=None):
+    """The executor to run on, and the pool this call made (else None).
+
+    ``"process"`` makes a pool over the machine's cores (at most ``n_jobs``
+    workers) after building the track modes of ``tracks``, so that forked
+    workers inherit them; ``"serial"`` (or None) runs here; any other
+    executor is used as it is.
+    """
+    if executor == "process":
+        # a forked worker inherits the parent's cached track modes
+        for trk_ in tracks:
+            psg.complex_modes(trk_, numerics.f_max_hz
+                              if numerics.f_max_hz is not None else np.inf)
+        n = os.cpu_count() or 1
+        pool = cf.ProcessPoolExecutor(
+            max_workers=n if n_jobs is None else min(n_jobs, n))
+        return pool, pool
+    if executor in (None, "serial"):
+        return _Serial(), None
+    return executor, None
+
+
 class _Pool:
     """The executor of :func:`grow` for the whole run (made once)."""
 
     def __init__(self, executor, tracks, numerics):
-        self.own = None
-        if executor == "process":
-            # a forked worker inherits the parent's cached track modes
-            for trk_ in tracks:
-                psg.complex_modes(trk_, numerics.f_max_hz
-                                  if numerics.f_max_hz is not None else np.inf)
-            self.own = executor = cf.ProcessPoolExecutor(
-                max_workers=os.cpu_count() or 1)
-        elif executor in (None, "serial"):
-            executor = _Serial()
-        self.executor = executor
+        self.executor, self.own = _open_executor(executor, tracks, numerics)
 
     def map(self, fn, jobs):
         futures = [self.executor.submit(fn, job) for job in jobs]
@@ -574,16 +586,7 @@ def run_jobs(jobs, executor="process", progress=True, tracks=(),
     workers inherit them), ``"serial"`` runs them here, any
     :class:`concurrent.futures.Executor` is used as it is.
     """
-    own = None
-    if executor == "process":
-        # a forked worker inherits the parent's cached track modes
-        for trk_ in tracks:
-            psg.complex_modes(trk_, numerics.f_max_hz
-                              if numerics.f_max_hz is not None else np.inf)
-        own = executor = cf.ProcessPoolExecutor(
-            max_workers=min(len(jobs), os.cpu_count() or 1))
-    elif executor in (None, "serial"):
-        executor = _Serial()
+    executor, own = _open_executor(executor, tracks, numerics, len(jobs))
     bar = None
     if progress:
         from tqdm.auto import tqdm
