@@ -16,7 +16,6 @@ re-synthesis, bookkeeping).  It takes tens of minutes: run it once.
 
 import argparse
 import os
-import tempfile
 import time
 
 from railcorr import growth, params, passage
@@ -35,7 +34,7 @@ def one_year():
     growth.grow(track, params.PASSENGER_TRAFFIC, executor="process", **kw)
     t_pool = time.perf_counter() - t0
     print(f"track modes (once per process)          {t_modes:6.1f} s")
-    print(f"one year, passenger, 7 realisations:")
+    print("one year, passenger, 7 realisations:")
     print(f"  serial (modes already built)          {t_serial:6.1f} s")
     print(f"  process pool, {os.cpu_count()} workers (incl. their "
           f"modes) {t_pool:6.1f} s")

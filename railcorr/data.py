@@ -87,8 +87,6 @@ def paper_targets():
         Indexed by ``key``; columns ``quantity``, ``value``, ``unit``,
         ``source`` (where in the paper), ``note``.
     """
-    import pandas as pd
-
     table = read_reference_csv("paper_targets.csv")
     required = {"key", "quantity", "value", "unit", "source"}
     missing = required - set(table.columns)

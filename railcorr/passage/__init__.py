@@ -37,4 +37,4 @@ __all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
            "startup_transient", "max_time_step", "DT_MAX",
            "DT_STEPS_PER_WAVELENGTH", "DT_SHORTEST_WAVELENGTH",
            "evaluation_window", "contact_period", "element_flexibility",
-           "Case", "PAPER_CASES", "profiles", "run_cases"]
+           "complex_modes", "Case", "PAPER_CASES", "profiles", "run_cases"]

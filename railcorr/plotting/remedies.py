@@ -8,7 +8,7 @@ variant with its error bar, and the ranking of the remedies
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from typing import Sequence
 
 import matplotlib.pyplot as plt
 import numpy as np
