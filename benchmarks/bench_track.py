@@ -4,8 +4,8 @@
     python benchmarks/bench_track.py --repeat 5
 
 The target (set when the track model was specified): the direct receptance
-of the 50-bay model at 2,000 frequencies in under 2 s.  Times are wall-clock, best of ``--repeat`` runs,
-after a warm-up call that builds (and caches) the FE model.
+of the 50-bay model at 2,000 frequencies in under 2 s.  Times are
+wall-clock, best of ``--repeat`` runs, after a warm-up call that builds (and caches) the FE model.
 """
 
 from __future__ import annotations
@@ -20,6 +20,14 @@ from railcorr import params, remedies, track
 from _timing import best_of  # benchmarks/_timing.py
 
 
+def _solve_times(tr, f, repeat):
+    """The model, the condensed receptance time and the LAPACK time, s."""
+    model = track.build(tr)
+    x = [model.centre_sleeper_x]
+    model.frf(f[:4], x, x)                      # warm-up: compile, cache
+    t_cond = best_of(lambda: track.receptance(tr, f, "sleeper"), repeat)
+    t_lap = best_of(lambda: model.frf(f, x, x, method="lapack"), 1)
+    return model, t_cond, t_lap
 
 
 def main(argv=None) -> int:
@@ -37,12 +45,7 @@ def main(argv=None) -> int:
             tr = dataclasses.replace(params.SILENT_TRACK, pad_model=pad_model,
                                      elements_per_bay=epb)
             t_build = best_of(lambda: track.build.__wrapped__(tr), 1)
-            model = track.build(tr)
-            x = [model.centre_sleeper_x]
-            model.frf(f[:4], x, x)
-            t_cond = best_of(lambda: track.receptance(tr, f, "sleeper"),
-                             args.repeat)
-            t_lap = best_of(lambda: model.frf(f, x, x, method="lapack"), 1)
+            model, t_cond, t_lap = _solve_times(tr, f, args.repeat)
             print(f"{pad_model:>12} {epb:>6} {model.n_dof:>6} {t_build:8.3f} "
                   f"{t_cond:12.3f} {t_lap:9.3f}")
     # irregular sleeper spacing, 0.60 +- 0.035 m uniform (seeded): the bays
@@ -51,12 +54,7 @@ def main(argv=None) -> int:
         tr = remedies.random_spacing(
             dataclasses.replace(params.SILENT_TRACK, pad_model=pad_model),
             0.035, seed=0)
-        model = track.build(tr)
-        x = [model.centre_sleeper_x]
-        model.frf(f[:4], x, x)
-        t_cond = best_of(lambda: track.receptance(tr, f, "sleeper"),
-                         args.repeat)
-        t_lap = best_of(lambda: model.frf(f, x, x, method="lapack"), 1)
+        model, t_cond, t_lap = _solve_times(tr, f, args.repeat)
         print(f"{pad_model + ' irr.':>12} {tr.elements_per_bay:>6} "
               f"{model.n_dof:>6} {'':>8} {t_cond:12.3f} {t_lap:9.3f}")
     tr = params.SILENT_TRACK
