@@ -14,19 +14,23 @@ The equations are derived in the docstring of
   solution (frozen positions and harmonic balance): the wear transfer.
 - :mod:`railcorr.linear.spectra` -- the transfer over 1/3-octave bands and
   the wear spectrum of a roughness, each sideband in the band it lands in.
+- :mod:`railcorr.linear.decomposition` -- the band spectrum of the wear
+  split by physical cause (normal force, wheel rotation, rail-surface
+  velocity, patch, contact speed).
 - :mod:`railcorr.linear.growth` -- the growth of a roughness spectrum under
   a traffic over a growth step, and sweeps of it over designs and speeds.
 - :mod:`railcorr.linear.validation` -- the linear model against the
   time-domain passage on the same profiles, and the stored comparison.
 """
 
+from railcorr.linear.decomposition import band_causes
 from railcorr.linear.growth import growth_rate, sweep
 from railcorr.linear.operating import OperatingPoint, operating_point
 from railcorr.linear.receptance import (Receptances, bay_positions,
                                         clear_receptance_memo, receptances)
 from railcorr.linear.spectra import band_transfer, wear_spectrum
-from railcorr.linear.transfer import (transfer_by_position, transfer_terms,
-                                      wear_transfer)
+from railcorr.linear.transfer import (CAUSES, transfer_by_position,
+                                      transfer_terms, wear_transfer)
 from railcorr.linear.validation import (COMPARISON_NAME, FULL_COMPARISON,
                                         PAPER_CASES, compare_time_domain,
                                         fixed_load_check, read_comparison,
@@ -35,7 +39,7 @@ from railcorr.linear.validation import (COMPARISON_NAME, FULL_COMPARISON,
 __all__ = ["Receptances", "OperatingPoint", "receptances", "operating_point",
            "bay_positions", "fixed_load_check",
            "wear_transfer", "transfer_by_position", "band_transfer",
-           "wear_spectrum", "transfer_terms", "growth_rate", "sweep",
+           "wear_spectrum", "transfer_terms", "band_causes", "CAUSES", "growth_rate", "sweep",
            "time_domain_transfer", "compare_time_domain", "read_comparison",
            "PAPER_CASES", "COMPARISON_NAME", "FULL_COMPARISON",
            "clear_receptance_memo"]

@@ -190,7 +190,7 @@ from railcorr.linear.receptance import _check_positions, _receptances_at
 from railcorr.params import (CONTACT, WEAR, Contact, Track, Wear, Wheelset,
                              kmh)
 
-__all__ = ["wear_transfer", "transfer_by_position", "transfer_terms"]
+__all__ = ["wear_transfer", "transfer_by_position", "transfer_terms", "CAUSES"]
 
 # --------------------------------------------------------------------------
 # The transfer
@@ -258,9 +258,55 @@ def _wear_terms(k_l, n_hat, f_hat, g_hat, rt, kap, centre, op, numerics,
                                    if numerics.contact_speed else 0.0 * rt)
         * np.ones_like(n_hat),
     }
-    delay = (_averaging_factor(om_l, numerics)
-             * np.exp(-1j * k_l * _offset(numerics, op, contact)))
+    delay = _delay(k_l, om_l, op, numerics, contact)
     return {key: val * delay for key, val in terms.items()}
+
+
+def _delay(k_l, om_l, op, numerics, contact):
+    """The 20-sample mean and the steady wear offset, per harmonic."""
+    return (_averaging_factor(om_l, numerics)
+            * np.exp(-1j * k_l * _offset(numerics, op, contact)))
+
+
+#: The parts of the wear transfer by physical cause (:func:`_cause_parts`).
+CAUSES = ("normal_force", "rotation", "rail_velocity", "patch",
+          "contact_speed")
+
+
+def _cause_parts(k_l, sol, op, numerics, wear, contact, om_l):
+    """The wear transfer split by cause; the parts sum to ``sol["W"]``.
+
+    Substituting the linearised creep law ``F^ = F_gamma gamma^ + F_N N^
+    + F_kappa kappa^`` into the wear terms, with ``gamma^`` split into the
+    wheel's rotation ``R Omega^/v`` and the rail surface's velocity
+    ``i omega h psi^/v``:
+
+    - ``normal_force`` -- ``c gamma0 F_N N^ / b0``: the creep force's change
+      with the normal force at fixed creepage;
+    - ``rotation`` -- ``c (gamma0 F_gamma + F0) R Omega^ / (v b0)``;
+    - ``rail_velocity`` -- ``c (gamma0 F_gamma + F0) i omega h psi^ /
+      (v b0)``;
+    - ``patch`` -- ``-D0 (N^/(3 N0) + dln beta/dkappa kappa^) + c gamma0
+      F_kappa kappa^ / b0``: the patch's size and shape (its width in
+      Eq. 8 and its curvature in the creep law);
+    - ``contact_speed`` -- ``D0 R k^2 r~``.
+
+    ``c = 2 C_w / (pi rho)``; each part carries the averaging and offset
+    delay of :func:`_wear_terms`.
+    """
+    f0, g0, b0 = op.creep_force, op.creepage, op.b
+    c_w = 2.0 * wear.coefficient / (math.pi * wear.rail_density)
+    delay = _delay(k_l, om_l, op, numerics, contact)
+    via_gamma = c_w * (g0 * op.dF_dgamma + f0) / b0
+    kap = sol["curvature"]
+    return {
+        "normal_force": c_w * g0 * op.dF_dN / b0 * sol["N"] * delay,
+        "rotation": via_gamma * sol["gamma_rotation"] * delay,
+        "rail_velocity": via_gamma * sol["gamma_rail"] * delay,
+        "patch": sol["terms"]["patch_width"]
+        + c_w * g0 * op.dF_dkappa / b0 * kap * delay,
+        "contact_speed": sol["terms"]["contact_speed"],
+    }
 
 
 def _solve(k, speed, rec, track, wheelset, op, numerics, wear, contact):
@@ -296,12 +342,19 @@ def _solve(k, speed, rec, track, wheelset, op, numerics, wear, contact):
     f_hat = (a11 * b2 - a21 * b1) / det
     omega_hat = -R * f_hat / (1j * om * J)
     psi_hat = a_pw * n_hat - h * a_pp * f_hat
-    g_hat = (R * omega_hat + 1j * om * h * psi_hat) / v
+    g_rot = R * omega_hat / v
+    g_rail = 1j * om * h * psi_hat / v
+    g_hat = g_rot + g_rail
     terms = _wear_terms(k, n_hat, f_hat, g_hat, rt, kap, 1.0, op, numerics,
                         wear, contact, om[:, 0][:, None], R)
     W = sum(terms.values())
-    return {"W": W, "N": n_hat, "F": f_hat, "gamma": g_hat,
-            "filtered": rt * np.ones_like(n_hat), "terms": terms}
+    sol = {"W": W, "N": n_hat, "F": f_hat, "gamma": g_hat,
+           "gamma_rotation": g_rot, "gamma_rail": g_rail,
+           "curvature": kap * np.ones_like(n_hat),
+           "filtered": rt * np.ones_like(n_hat), "terms": terms}
+    sol["causes"] = _cause_parts(k, sol, op, numerics, wear, contact,
+                                 om[:, 0][:, None])
+    return sol
 
 
 def _solve_harmonic(k, speed, track, wheelset, op, numerics, wear, contact,
@@ -519,9 +572,11 @@ def transfer_by_position(track: Track, wheelset: Wheelset, speed_kmh: float,
     ----------
     As :func:`wear_transfer`; ``quantity`` is ``"W"`` (wear, m/m),
     ``"N"`` (normal force, N/m), ``"F"`` (creep force, N/m), ``"gamma"``
-    (creepage, 1/m), ``"filtered"`` (-) or a wear term
-    (``"creep_force"``, ``"creepage"``, ``"patch_width"``,
-    ``"contact_speed"``), all per unit roughness amplitude.
+    (creepage, 1/m; its parts ``"gamma_rotation"``, ``R Omega^/v``, and
+    ``"gamma_rail"``, ``i omega h psi^/v``), ``"filtered"`` (-), a wear
+    term (``"creep_force"``, ``"creepage"``, ``"patch_width"``,
+    ``"contact_speed"``) or a part by cause (:data:`CAUSES`), all per unit
+    roughness amplitude.
 
     Returns
     -------
@@ -534,12 +589,16 @@ def transfer_by_position(track: Track, wheelset: Wheelset, speed_kmh: float,
         n_positions, numerics, wavelengths_m)
     if quantity in sol["terms"]:
         data = sol["terms"][quantity]
-    elif quantity in ("W", "N", "F", "gamma", "filtered"):
+    elif quantity in sol["causes"]:
+        data = sol["causes"][quantity]
+    elif quantity in ("W", "N", "F", "gamma", "gamma_rotation",
+                      "gamma_rail", "filtered"):
         data = sol[quantity]
     else:
         raise ValueError(
             f"quantity = {quantity!r} is not one of 'W', 'N', 'F', 'gamma', "
-            f"'filtered', {', '.join(map(repr, sol['terms']))}")
+            "'gamma_rotation', 'gamma_rail', 'filtered', "
+            f"{', '.join(map(repr, list(sol['terms']) + list(CAUSES)))}")
     return pd.DataFrame(data, index=pd.Index(wl, name="wavelength_m"),
                         columns=pd.Index(rec.positions_m, name="position_m"))
 
@@ -548,26 +607,47 @@ def transfer_terms(track: Track, wheelset: Wheelset, speed_kmh: float, *,
                    contact: Contact = CONTACT, wear: Wear = WEAR,
                    traction_force: float | None = None, n_positions: int = 8,
                    wavelengths_m=None,
-                   numerics: psg.Numerics = psg.Numerics()) -> pd.DataFrame:
+                   numerics: psg.Numerics = psg.Numerics(),
+                   split: str = "terms") -> pd.DataFrame:
     """The wear transfer split into the terms of linearised Eq. 8.
 
-    ``W = W_F + W_gamma + W_b + W_vc``: the creep-force (``gamma0 F^``),
-    creepage (``F0 gamma^``), patch-width (``-b^/b0``) and contact-speed
-    (``R k^2 r~``) terms of the module docstring, each with the averaging
-    and the offset delay.
+    ``split="terms"`` (default): ``W = W_F + W_gamma + W_b + W_vc``, the
+    creep-force (``gamma0 F^``), creepage (``F0 gamma^``), patch-width
+    (``-b^/b0``) and contact-speed (``R k^2 r~``) terms of the module
+    docstring, each with the averaging and the offset delay.
+
+    ``split="causes"``: the same ``W`` split by physical cause
+    (:data:`CAUSES`): the normal force (the creep force's change with
+    ``N`` at fixed creepage), the creepage from the wheel's rotation
+    ``R Omega^/v``, the creepage from the rail surface's velocity
+    ``i omega h psi^/v``, the patch (its width and its curvature) and the
+    contact speed -- the creep law substituted into the terms, so the
+    parts again sum to ``W`` (to round-off).
 
     Returns
     -------
     pandas.DataFrame
-        Index ``wavelength_m``; columns ``<term>_db`` (``10 log10`` of the
-        bay mean of ``|term|^2``, dB re 1 (m/m)) for each term and
+        Index ``wavelength_m``; columns ``<part>_db`` (``10 log10`` of the
+        bay mean of ``|part|^2``, dB re 1 (m/m)) for each part and
         ``total_db`` (of ``W``, = ``energy_db`` of :func:`wear_transfer`).
-        The terms interfere, so their energies do not add up to the total.
+        The parts interfere, so their energies do not add up to the total;
+        with ``split="causes"`` also ``<part>_share``, the bay mean of
+        ``Re(part conj(W))`` over that of ``|W|^2``: shares of the wear
+        energy that do add up to 1 (negative: the part cancels some of
+        the others).
     """
+    split = checks.choice("split", split, ("terms", "causes"))
     speed, wl, sol, _ = _transfer_case(
         track, wheelset, speed_kmh, contact, wear, traction_force,
         n_positions, numerics, wavelengths_m)
+    parts = sol["terms"] if split == "terms" else sol["causes"]
+    W = sol["W"]
+    energy = np.mean(np.abs(W) ** 2, axis=1)
     out = {f"{key}_db": _db(np.mean(np.abs(val) ** 2, axis=1))
-           for key, val in sol["terms"].items()}
-    out["total_db"] = _db(np.mean(np.abs(sol["W"]) ** 2, axis=1))
+           for key, val in parts.items()}
+    out["total_db"] = _db(energy)
+    if split == "causes":
+        for key, val in parts.items():
+            out[f"{key}_share"] = np.mean((val * W.conj()).real,
+                                          axis=1) / energy
     return pd.DataFrame(out, index=pd.Index(wl, name="wavelength_m"))
