@@ -1,0 +1,135 @@
+"""The freight-peak study: readings, map, bounds (railcorr.freight).
+
+docs/validation.md lists the tolerances.
+"""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from railcorr import freight as fr
+from railcorr import linear
+from railcorr import roughness as rough
+from railcorr.params import LOCO1700_FREIGHT, SILENT_TRACK
+
+def test_readings_change_one_value_each():
+    reads = fr.readings()
+    assert reads[0].label == "default"
+    for rd in reads[1:]:
+        changed = [rd.track != SILENT_TRACK,
+                   rd.wheelset != LOCO1700_FREIGHT,
+                   rd.contact != reads[0].contact]
+        assert sum(changed) == 1, rd.label
+    masses = [rd.track.sleeper.mass for rd in reads
+              if rd.parameter == "sleeper mass"]
+    assert masses == [122.0]
+
+
+@pytest.mark.parametrize("kw,match", [
+    (dict(tractions_n=(40000.0,)), "tractions_n"),
+    (dict(tractions_n=(0.0,)), "tractions_n"),
+    (dict(pad_models=("spread",)), "pad_models"),
+    (dict(sleeper_masses_kg=(-1.0,)), "sleeper_masses_kg"),
+    (dict(transverse_radii_m=(0.01,)), "transverse_radii_m"),
+    (dict(axle_loads_kn=(10.0,)), "axle_loads_kn"),
+])
+def test_readings_refuse_bad_input(kw, match):
+    with pytest.raises(ValueError, match=match):
+        fr.readings(**kw)
+
+
+def test_map_peak_at_the_paper_inputs_is_the_linear_peak():
+    rd = fr.readings(sleeper_masses_kg=(), pad_models=(), tractions_n=(),
+                     transverse_radii_m=(), axle_loads_kn=())[0]
+    m = fr.peak_map({244.0: rd}, [80.0, 130.0], n_positions=8, n_points=4)
+    for v in (80.0, 130.0):
+        ws = linear.wear_spectrum(SILENT_TRACK, LOCO1700_FREIGHT, v,
+                                  n_positions=8, n_points=4)
+        want = ws["nominal_mm"].loc[ws["wear_db"].idxmax()]
+        assert m.loc[m.speed_kmh == v, "peak_mm"].item() == want
+        assert m.loc[m.speed_kmh == v, "margin_db"].item() > 0
+
+
+def test_paper_bands_do_not_share_a_frequency():
+    # 63 mm at 80 km/h and 80 mm at 130 km/h: disjoint frequency ranges,
+    # so no single track frequency fixes both
+    f = fr.band_frequencies()
+    assert f.loc[80.0, "f_hi_hz"] < f.loc[130.0, "f_lo_hz"]
+    # a fixed frequency at 63 mm / 80 km/h lands in the 100 mm band at 130
+    g = fr.band_frequencies({80.0: 63.0, 130.0: 100.0})
+    assert g.loc[80.0, "f_lo_hz"] < g.loc[130.0, "f_hi_hz"]
+    assert g.loc[130.0, "f_lo_hz"] < g.loc[80.0, "f_hi_hz"]
+
+
+def test_cause_summary_and_both_paper_peaks():
+    causes = {"f130": linear.band_causes(SILENT_TRACK, LOCO1700_FREIGHT,
+                                         130.0, n_positions=8, n_points=4)}
+    cs = fr.cause_summary(causes, {"f130": 80.0})
+    assert cs.loc[("f130", "peak"), "wear_db"] == 0.0
+    assert cs.loc[("f130", "paper"), "band_mm"] == 80.0
+    assert cs.loc[("f130", "paper"), "wear_db"] < 0
+    table = pd.DataFrame({"value": [1, 1, 2, 2],
+                          "speed_kmh": [80.0, 130.0, 80.0, 130.0],
+                          "peak_mm": [63.0, 80.0, 63.0, 31.5]})
+    assert fr.both_paper_peaks(table) == [1]
+    assert fr.paper_peaks() == {80.0: 63.0, 130.0: 80.0}
+
+
+def test_bogie_bound_shrinks_with_the_wheelbase():
+    near = fr.bogie_bound(SILENT_TRACK, LOCO1700_FREIGHT, 80.0, 1.2)
+    far = fr.bogie_bound(SILENT_TRACK, LOCO1700_FREIGHT, 80.0, 6.0)
+    assert np.all(near["min_db"] <= 1e-12) and np.all(near["max_db"] >= 0)
+    assert (far["max_db"] - far["min_db"]).max() < (
+        near["max_db"] - near["min_db"]).max()
+    # the envelope over several wheelbases holds each one's range
+    both = fr.bogie_bound(SILENT_TRACK, LOCO1700_FREIGHT, 80.0, [1.2, 6.0])
+    assert np.all(both["max_db"] >= near["max_db"] - 1e-12)
+    assert np.all(both["rail_velocity_max_db"]
+                  >= far["rail_velocity_max_db"] - 1e-12)
+    with pytest.raises(ValueError, match="wheelbases_m"):
+        fr.bogie_bound(SILENT_TRACK, LOCO1700_FREIGHT, 80.0, 100.0)
+
+
+def test_transient_creep_attenuates_short_waves_more():
+    t = fr.transient_creep_bound(LOCO1700_FREIGHT)
+    att = t["attenuation_db"].to_numpy()       # longest band first
+    assert np.all(att < 0) and np.all(np.diff(att) < 0)
+    # k L = 1 halves the power: -3.01 dB
+    c = rough.band_centre(0.0315)
+    one = fr.transient_creep_bound(LOCO1700_FREIGHT,
+                                   relaxation_m=c / (2 * math.pi))
+    assert one.loc[c, "attenuation_db"] == \
+        pytest.approx(-10 * math.log10(2), abs=1e-9)
+
+
+def test_centred_wheelset_has_no_lateral_creepage():
+    c = fr.centred_wheelset_creepages(LOCO1700_FREIGHT, conicity=0.025)
+    assert c["lateral"] == 0.0
+    assert c["spin_per_m"] == pytest.approx(
+        math.sin(math.atan(0.025)) / 0.6, rel=1e-12)
+    assert fr.centred_wheelset_creepages(
+        LOCO1700_FREIGHT, conicity=0.0)["spin_per_m"] == 0.0
+
+
+def test_peak_summary_of_known_levels():
+    idx = pd.Index(rough.bands()["centre_m"].to_numpy(), name="wavelength_m")
+    base = pd.Series(-100.0 - np.arange(idx.size), index=idx)
+    runs = pd.DataFrame({"a|0": base, "a|1": base + 0.0})
+    runs.loc[idx[1], "a|1"] = -98.0                    # seed 1 peaks at 80
+    s = fr.peak_summary(runs, {"a": 63.0})
+    row = s.loc["a"]
+    assert row.n_realisations == 2
+    assert row.realisation_peaks_mm == "100 80"
+    assert row.peak_mm == 80.0 and row.n_at_peak == 1
+    assert row.paper_gap_db < 0
+
+
+def test_band_runs_refuse_bad_labels():
+    rd = fr.readings(sleeper_masses_kg=(), pad_models=(), tractions_n=(),
+                     transverse_radii_m=(), axle_loads_kn=())[0]
+    with pytest.raises(ValueError, match="must not contain"):
+        fr.band_runs([("a|b", rd, 80.0)], [0])
+    with pytest.raises(ValueError, match="seeds"):
+        fr.band_runs([("a", rd, 80.0)], [])
