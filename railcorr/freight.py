@@ -25,8 +25,8 @@ No default of the model changes here: every reading is an option.
 
 References
 ----------
-The paper, Sects. 4, 5, 8, Table 1 and Fig. 4(a); docs/model.md Sect. 8
-("The freight wear peaks").
+The paper, Sects. 4, 5, 8, Table 1 and Fig. 4(a); docs/model.md Sect. 5
+("The wear split by cause, and the freight peaks").
 """
 
 from __future__ import annotations
@@ -52,7 +52,9 @@ __all__ = ["Reading", "readings", "variants", "linear_peaks",
            "switch_cases", "band_runs", "cached_band_runs", "band_frequencies",
            "peak_summary", "influence", "peak_map", "bogie_bound",
            "transient_creep_bound", "centred_wheelset_creepages",
-           "paper_peaks", "cause_summary", "both_paper_peaks", "PARAMETERS", "SWITCHES"]
+           "paper_peaks", "cause_summary", "both_paper_peaks", "PARAMETERS",
+           "SWITCHES"]
+
 
 def paper_peaks() -> dict:
     """The paper's freight peak bands (Sect. 8), nominal mm, by speed (km/h).
@@ -243,7 +245,8 @@ def linear_peaks(reads: Sequence[Reading],
     Returns
     -------
     pandas.DataFrame
-        One row per (reading, speed): ``reading``, ``parameter``, ``speed_kmh``,
+        One row per (reading, speed): ``reading``, ``parameter``,
+        ``speed_kmh``,
         ``a_mm``, ``b_mm`` (the static patch semi-axes), ``peak_mm``,
         ``margin_db`` (peak band over the next, dB), ``paper_mm`` and
         ``paper_gap_db`` (the paper's band's level minus the peak's: 0 when
@@ -357,7 +360,8 @@ def band_runs(cases: Sequence[tuple], seeds: Sequence[int],
         ``"|"``.  A case's own Numerics (e.g. a term switched off) replaces
         ``numerics``.
     seeds : sequence of int
-        Realisations of the initial roughness (:func:`railcorr.passage.profiles`).
+        Realisations of the initial roughness
+        (:func:`railcorr.passage.profiles`).
     numerics : railcorr.passage.Numerics
     progress : bool
         A tqdm bar over the passages.
@@ -419,7 +423,7 @@ def run_record(cases: Sequence[tuple], seeds: Sequence[int],
 
 def cached_band_runs(name: str | None, cases, seeds, numerics,
                      progress: bool = False, directory=None) -> pd.DataFrame:
-    """:func:`band_runs`, cached as ``name`` (``None``: computed, not cached)."""
+    """:func:`band_runs`, cached as ``name`` (``None``: not cached)."""
     from railcorr import cache
 
     def compute():

@@ -16,7 +16,8 @@ do add up to 1, a negative share being a part that cancels the others.
 
 References
 ----------
-The paper, Sects. 4-6; docs/model.md Sect. 8 ("The freight wear peaks").
+The paper, Sects. 4-6; docs/model.md Sect. 5 ("The wear split by cause, and
+the freight peaks").
 """
 
 from __future__ import annotations
