@@ -592,14 +592,18 @@ def both_paper_peaks(table: pd.DataFrame, peaks_mm: dict | None = None
     -------
     list
         The values at which the peak band is the paper's at every speed of
-        ``peaks_mm`` (default :func:`paper_peaks`) held by the map.
+        ``peaks_mm`` (default :func:`paper_peaks`); each of those speeds
+        must be in the map (ValueError otherwise).
     """
     peaks = paper_peaks() if peaks_mm is None else peaks_mm
+    missing = sorted(set(peaks) - set(table["speed_kmh"]))
+    if missing:
+        raise ValueError(f"the map holds no speed {missing} km/h of the "
+                         "paper's peaks; add it to speeds_kmh")
     out = []
     for value, grp in table.groupby("value", sort=False):
         at = grp.set_index("speed_kmh")["peak_mm"]
-        speeds = [v for v in peaks if v in at.index]
-        if speeds and all(np.isclose(at[v], peaks[v]) for v in speeds):
+        if all(np.isclose(at[v], peaks[v]) for v in peaks):
             out.append(value)
     return out
 

@@ -74,6 +74,8 @@ def test_cause_summary_and_both_paper_peaks():
                           "speed_kmh": [80.0, 130.0, 80.0, 130.0],
                           "peak_mm": [63.0, 80.0, 63.0, 31.5]})
     assert fr.both_paper_peaks(table) == [1]
+    with pytest.raises(ValueError, match="130"):
+        fr.both_paper_peaks(table[table.speed_kmh == 80.0])
     assert fr.paper_peaks() == {80.0: 63.0, 130.0: 80.0}
 
 
