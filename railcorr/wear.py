@@ -47,8 +47,10 @@ import functools
 
 import numpy as np
 
-__all__ = ["depth_rate", "carter_power_centroid", "wear_offset",
-           "moving_mean", "deposit", "resistance_factor", "AVERAGING_WINDOW"]
+__all__ = ["depth_rate", "depth_rate_linearised", "carter_power_centroid",
+           "wear_offset", "moving_mean", "deposit", "spread",
+           "spread_transfer", "resistance_factor", "AVERAGING_WINDOW",
+           "SPREADINGS"]
 
 #: Time span of the paper's 20-evaluation mean (20 x 0.01 ms), s.
 AVERAGING_WINDOW = 0.2e-3
@@ -90,6 +92,35 @@ def depth_rate(speed, creep_force, creepage, b, contact_speed, wear):
                / (np.broadcast_to(b, out.shape)[ok]
                   * np.broadcast_to(vc, out.shape)[ok]))
     return out
+
+
+def depth_rate_linearised(speed, creep_force, creepage, b, contact_speed,
+                          wear, steady):
+    """Eq. (8) linearised about the steady state, m.
+
+    ``D0 (1 + dF/F0 + dgamma/gamma0 - db/b0 - dv_c/v_c0)`` with ``D0`` the
+    steady depth :func:`depth_rate` of ``steady = (F0, gamma0, b0, v_c0)``:
+    the first-order part of Eq. (8), without the products of fluctuations
+    (``F gamma``, ``1/b``, ``1/v_c``) that give it second harmonics.
+
+    Parameters
+    ----------
+    speed, creep_force, creepage, b, contact_speed, wear
+        As :func:`depth_rate`.
+    steady : (float, float, float, float)
+        Steady creep force (N), creepage, lateral semi-axis (m) and contact
+        speed (m/s), all non-zero.
+    """
+    f0, g0, b0, vc0 = (float(v) for v in steady)
+    if not all(np.isfinite(v) and v != 0 for v in (f0, g0, b0, vc0)):
+        raise ValueError(f"steady = {steady!r}: F0, gamma0, b0 and v_c0 must "
+                         "be finite and non-zero")
+    d0 = float(depth_rate(speed, f0, g0, b0, vc0, wear))
+    F = np.asarray(creep_force, dtype=float)
+    return d0 * (1.0 + (F - f0) / f0
+                 + (np.asarray(creepage, dtype=float) - g0) / g0
+                 - (np.asarray(b, dtype=float) - b0) / b0
+                 - (np.asarray(contact_speed, dtype=float) - vc0) / vc0)
 
 
 @functools.lru_cache(maxsize=1)
@@ -184,6 +215,188 @@ def wear_offset(model, a, creep_force, normal_force, friction):
             f"a fixed wear offset factor must lie in [-1, 1] (units of a), "
             f"got {factor!r}")
     return factor * a
+
+
+#: Where the wear of one instant goes (:attr:`Numerics.wear_spreading`).
+SPREADINGS = ("centre", "carter", "uniform")
+
+
+def _carter_zone(q):
+    """Carter's slip zone ``[lo, hi]`` (units of a) and its d, c."""
+    c = np.sqrt(np.clip(1.0 - q, 0.0, 1.0))
+    d = 1.0 - c
+    return -1.0 + 0.0 * c, d - c, d, c
+
+
+@functools.lru_cache(maxsize=1)
+def _carter_cdf(n_q: int = 401, n_s: int = 257):
+    """Cumulative frictional power over Carter's slip zone, per traction.
+
+    Row ``i`` (traction ratio ``q_i``) gives the share of the power behind
+    ``x = lo + (hi - lo) s`` on a uniform ``s`` grid of [0, 1].
+    """
+    q = np.linspace(0.0, 1.0, n_q)
+    s = np.linspace(0.0, 1.0, n_s)
+    cdf = np.empty((n_q, n_s))
+    for i, qi in enumerate(q):
+        lo, hi, d, c = (float(v) for v in _carter_zone(qi))
+        if hi - lo < 1e-12:
+            cdf[i] = 1.0
+            cdf[i, 0] = 0.0
+            continue
+        # fine sub-grid in s^2 resolves the square-root ends
+        u = np.linspace(0.0, 1.0, 8 * n_s) ** 2
+        x = lo + (hi - lo) * u
+        dens = np.sqrt(np.clip(1.0 - x**2, 0, None)) * np.sqrt(
+            np.clip((x - d) ** 2 - c**2, 0, None))
+        cum = np.concatenate([[0.0], np.cumsum(
+            0.5 * (dens[1:] + dens[:-1]) * np.diff(u))])
+        cdf[i] = np.interp(s, u, cum / cum[-1])
+    return q, s, cdf
+
+
+def _share_behind(xi, q, kind):
+    """Share of an instant's wear behind ``xi`` (units of a).
+
+    ``q`` (the traction ratio, for ``"carter"``) has the shape of ``xi``.
+    """
+    xi = np.asarray(xi, dtype=float)
+    if kind == "uniform":
+        return np.clip(0.5 * (xi + 1.0), 0.0, 1.0)
+    qt, st, cdf = _carter_cdf()
+    row = np.clip(np.rint(np.asarray(q, dtype=float) * (qt.size - 1))
+                  .astype(int), 0, qt.size - 1)
+    lo, hi, _, _ = _carter_zone(qt[row])
+    width = hi - lo
+    sv = np.where(width > 1e-12, (xi - lo) / np.maximum(width, 1e-12),
+                  np.where(xi >= lo, 1.0, 0.0))
+    pos = np.clip(sv, 0.0, 1.0) * (st.size - 1)
+    j = np.minimum(pos.astype(int), st.size - 2)
+    f = pos - j
+    flat = cdf.ravel()
+    base = row * st.size + j
+    return flat[base] * (1 - f) + flat[base + 1] * f
+
+
+def spread(x_contact, depth, travel, a, traction_ratio, x_grid,
+           kind="carter"):
+    r"""Wear of every instant spread over the patch, on a grid of the rail.
+
+    A rail point sees the whole patch pass, not only its centre: it takes
+    the frictional work density of every part of the patch that slides
+    over it (Eq. 6, ``w_f = int p_f dt``).  With ``g(xi)`` the share of an
+    instant's frictional power at ``xi = (x - x_c)/a`` along the patch
+    (normalised to 1 over ``[-1, 1]``), the depth at ``x`` is
+
+    .. math::
+
+        \Delta r(x) = \sum_i D_i\, v_{c,i} \Delta t\;
+        \frac{1}{a_i} g_i\!\left(\frac{x - x_{c,i}}{a_i}\right),
+
+    ``D_i`` the depth of Eq. (8) at the instant (the depth a point gets
+    under constant conditions: a constant ``D`` spreads to the same
+    constant), ``v_c dt`` the instant's travel of the contact point.  Each
+    instant's share is integrated over the grid cells exactly (from its
+    cumulative distribution), so the worn volume is conserved to round-off
+    and a thin slip strip is not lost between grid points.
+
+    ``kind``: ``"carter"``, the frictional-power density of Carter's strip
+    solution (the traction ``mu p ~ sqrt(1 - xi^2)`` times the micro-slip
+    in the slip zone at the trailing edge, as in
+    :func:`carter_power_centroid`; Johnson 1985, Sect. 8.2), whose centroid
+    is the Carter wear offset; ``"uniform"``: the mean density of Eq. (7)
+    taken uniform over the patch (an upper bound of the smoothing).
+
+    Parameters
+    ----------
+    x_contact : array_like, m
+        Contact-point position at each instant (increasing in the mean).
+    depth : array_like, m
+        Eq. (8) at each instant (:func:`depth_rate`), not time-averaged.
+    travel : array_like, m
+        The contact point's travel in each instant, ``v_c dt``.
+    a : array_like, m
+        Longitudinal semi-axis of the patch (``<= 0``: no contact, no wear).
+    traction_ratio : array_like, -
+        ``|F| / (mu N)`` in [0, 1] (only for ``"carter"``).
+    x_grid : array_like, m
+        Uniform grid of the rail.
+    kind : {"carter", "uniform"}
+
+    Returns
+    -------
+    numpy.ndarray, m
+        Depth on ``x_grid``.
+    """
+    if kind not in SPREADINGS[1:]:
+        raise ValueError(f"kind = {kind!r} is not one of 'carter', 'uniform'")
+    xc = np.asarray(x_contact, dtype=float)
+    mass = (np.asarray(depth, dtype=float)
+            * np.asarray(travel, dtype=float))
+    a = np.broadcast_to(np.asarray(a, dtype=float), xc.shape)
+    q = np.broadcast_to(np.clip(np.asarray(traction_ratio, dtype=float),
+                                0.0, 1.0), xc.shape)
+    grid = np.asarray(x_grid, dtype=float)
+    dx = float(grid[1] - grid[0])
+    out = np.zeros(grid.size)
+    ok = (a > 0) & (mass != 0)
+    if not ok.any():
+        return out
+    xc, mass, a, q = xc[ok], mass[ok], a[ok], q[ok]
+    m = int(np.ceil(2.0 * a.max() / dx)) + 2
+    j0 = np.floor((xc - a - grid[0]) / dx + 0.5).astype(int)
+    cells = j0[:, None] + np.arange(m)[None, :]
+    edges_lo = grid[0] + (cells - 0.5) * dx
+    qm = np.broadcast_to(q[:, None], cells.shape)
+    behind_hi = _share_behind((edges_lo + dx - xc[:, None]) / a[:, None], qm,
+                              kind)
+    behind_lo = _share_behind((edges_lo - xc[:, None]) / a[:, None], qm, kind)
+    share = behind_hi - behind_lo
+    inside = (cells >= 0) & (cells < grid.size)
+    np.add.at(out, cells[inside], (mass[:, None] * share)[inside])
+    return out / dx
+
+
+def spread_transfer(wavenumber, a, kind="carter", traction_ratio=1.0):
+    """Transfer function of :func:`spread` at constant patch, analytic.
+
+    A depth ``D(x_c) = exp(i k x_c)`` spreads to ``H(k) exp(i k x)`` with
+    ``H = int g(xi) exp(-i k a xi) dxi``: uniform,
+    ``sin(k a)/(k a)``; Carter at full sliding (``traction_ratio`` = 1,
+    ``g = (2/pi) sqrt(1 - xi^2)(1 - xi)``),
+    ``2 (J1(ka) + i J2(ka)) / (ka)``; Carter below full sliding by
+    quadrature of the tabulated distribution.
+
+    Parameters
+    ----------
+    wavenumber : array_like, rad/m
+    a : float, m
+    kind : {"carter", "uniform"}
+    traction_ratio : float, -
+
+    Returns
+    -------
+    numpy.ndarray, complex
+    """
+    from scipy import special
+
+    k = np.asarray(wavenumber, dtype=float)
+    ka = k * float(a)
+    small = np.abs(ka) < 1e-9
+    kas = np.where(small, 1.0, ka)
+    if kind == "uniform":
+        return np.where(small, 1.0, np.sin(kas) / kas).astype(complex)
+    if kind != "carter":
+        raise ValueError(f"kind = {kind!r} is not one of 'carter', 'uniform'")
+    if float(traction_ratio) >= 1.0:
+        h = 2.0 * (special.j1(kas) + 1j * special.jv(2, kas)) / kas
+        return np.where(small, 1.0 + 0j, h)
+    xi = np.linspace(-1.0, 1.0, 20001)
+    cdf = _share_behind(xi, np.full(xi.shape, float(traction_ratio)),
+                        "carter")
+    g = np.gradient(cdf, xi)
+    return np.trapezoid(g[None, :] * np.exp(-1j * np.outer(ka, xi)), xi,
+                        axis=-1).reshape(k.shape)
 
 
 def moving_mean(values, n):

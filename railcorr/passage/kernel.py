@@ -89,6 +89,8 @@ class _HertzTables(NamedTuple):
     curv_floor: float    # floor of the along-rail curvature, 1/m
     c_r2: float          # 1: roughness curvature enters, 0: not
     ch_fixed: float      # > 0: C_H held at this value
+    lin_load: float      # > 0: Hertz linearised about this load, N (0: Hertz)
+    tension: float       # 1: the contact may carry tension, 0: not
 
 
 class _Wheel(NamedTuple):
@@ -148,8 +150,56 @@ _she_dn = hz.creep_force_kernel_dn
 
 
 @_njit
+def _normal_law(d, k_h, lin_load, tension):
+    """Normal force and its derivative at the approach ``d``.
+
+    Hertz (``lin_load`` = 0): ``N = k_h d^(3/2)``; linearised Hertz
+    (``lin_load`` = P > 0): the tangent at the static approach
+    ``d_s = (P/k_h)^(2/3)``, ``N = P + 1.5 k_h^(2/3) P^(1/3) (d - d_s)``.
+    Without ``tension`` N is floored at 0 (loss of contact); with it the
+    law continues below zero (Hertz: ``k_h sign(d) |d|^(3/2)``).
+    """
+    if lin_load > 0.0:
+        k_lin = 1.5 * k_h ** (2.0 / 3.0) * lin_load ** (1.0 / 3.0)
+        n = lin_load + k_lin * (d - (lin_load / k_h) ** (2.0 / 3.0))
+        if n < 0.0 and tension == 0.0:
+            return 0.0, 0.0
+        return n, k_lin
+    if tension != 0.0 and d < 0.0:
+        dm = -d
+        return -k_h * dm * math.sqrt(dm), 1.5 * k_h * math.sqrt(dm)
+    dp = max(d, 0.0)
+    return k_h * dp * math.sqrt(dp), 1.5 * k_h * math.sqrt(dp)
+
+
+@_njit
+def _approach(n, k_h, lin_load, tension):
+    """The approach of :func:`_normal_law` at the force ``n`` (its inverse)."""
+    if lin_load > 0.0:
+        k_lin = 1.5 * k_h ** (2.0 / 3.0) * lin_load ** (1.0 / 3.0)
+        return (lin_load / k_h) ** (2.0 / 3.0) + (n - lin_load) / k_lin
+    if tension != 0.0 and n < 0.0:
+        return -(-n / k_h) ** (2.0 / 3.0)
+    return (max(n, 0.0) / k_h) ** (2.0 / 3.0)
+
+
+@_njit
+def _creep(g, n, kc_unit, mu):
+    """Creep force, dF/dgamma and dF/dN at the normal force ``n``.
+
+    Below zero (a contact carrying tension) the law is continued as an odd
+    function of ``n``: ``F(-n) = -F(n)``.
+    """
+    s = 1.0 if n >= 0.0 else -1.0
+    na = abs(n)
+    kc = kc_unit * na ** (2.0 / 3.0) if na > 0.0 else 0.0
+    fs, fg = _she(g, kc, mu * na)
+    return s * fs, s * fg, _she_dn(g, kc, mu * na, na)
+
+
+@_njit
 def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
-                   n_guess, f_guess):
+                   n_guess, f_guess, lin_load, tension):
     """Normal and creep force at the end of a step (2x2 Newton).
 
     Unknowns: the approach ``d`` and the creep force ``F``, with
@@ -159,25 +209,21 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
         gamma = gam0 + c_gn N - c_g F,
 
     ``c_n`` being the sum of the wheel's and the track's instantaneous
-    flexibilities.  Damped Newton from the previous step's state, with
-    backtracking; returns ``(N, F, converged)``.
+    flexibilities; ``N(d)`` is :func:`_normal_law` (Hertz, or linearised
+    with ``lin_load`` > 0; floored at zero unless ``tension``).  Damped
+    Newton from the previous step's state, with backtracking; returns
+    ``(N, F, converged)``.
     """
-    d = (max(n_guess, 0.0) / k_h) ** (2.0 / 3.0)
+    d = _approach(n_guess, k_h, lin_load, tension)
     f = f_guess
     # fixed residual scales: approach and the friction limit of the last step
-    scale_d = max(abs(d0), d, 1e-9)
-    dpos = max(d0, 0.0)
-    scale_f = max(mu * n_guess, abs(f_guess), mu * k_h * dpos * math.sqrt(dpos),
-                  1.0)
+    scale_d = max(abs(d0), abs(d), 1e-9)
+    n_d0, _ = _normal_law(d0, k_h, lin_load, tension)
+    scale_f = max(mu * abs(n_guess), abs(f_guess), mu * abs(n_d0), 1.0)
     for it in range(60):
-        dp = max(d, 0.0)
-        n = k_h * dp * math.sqrt(dp)
-        dn = 1.5 * k_h * math.sqrt(dp)
-        kc = kc_unit * n ** (2.0 / 3.0) if n > 0.0 else 0.0
-        lim = mu * n
+        n, dn = _normal_law(d, k_h, lin_load, tension)
         g = gam0 + c_gn * n - c_g * f
-        fs, fg = _she(g, kc, lim)
-        fn = _she_dn(g, kc, lim, n)
+        fs, fg, fn = _creep(g, n, kc_unit, mu)
         r1 = d - d0 + c_n * n + c_nf * f
         r2 = f - fs
         err = abs(r1) / scale_d + abs(r2) / scale_f
@@ -197,11 +243,9 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
         for _ in range(30):
             d_new = d - t * sd
             f_new = f - t * sf
-            dq = max(d_new, 0.0)
-            n2 = k_h * dq * math.sqrt(dq)
-            kc2 = kc_unit * n2 ** (2.0 / 3.0) if n2 > 0.0 else 0.0
+            n2, _ = _normal_law(d_new, k_h, lin_load, tension)
             g2 = gam0 + c_gn * n2 - c_g * f_new
-            fs2, _ = _she(g2, kc2, mu * n2)
+            fs2, _, _ = _creep(g2, n2, kc_unit, mu)
             e2 = (abs(d_new - d0 + c_n * n2 + c_nf * f_new) / scale_d
                   + abs(f_new - fs2) / scale_f)
             if e2 < err or t < 1e-6:
@@ -209,9 +253,8 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
             t *= 0.5
         d = d_new
         f = f_new
-    dp = max(d, 0.0)
-    n = k_h * dp * math.sqrt(dp)
-    if n <= 0.0:
+    n, _ = _normal_law(d, k_h, lin_load, tension)
+    if n == 0.0 or (n < 0.0 and tension == 0.0):
         return 0.0, 0.0, True
     return n, f, False
 
@@ -225,8 +268,9 @@ def _contact_inputs(i, a_prev, roughness, hertz, radius):
     along-rail curvature ``1/R - r''``.
     """
     S_a_grid, r_tab, r1_tab, r2_tab = roughness
-    (k0, dk, tab_alpha, tab_beta, tab_ch, tab_c11, floor, c_r2,
-     ch_fixed) = hertz
+    k0, dk, tab_alpha, tab_beta = hertz[0], hertz[1], hertz[2], hertz[3]
+    tab_ch, tab_c11, floor, c_r2 = hertz[4], hertz[5], hertz[6], hertz[7]
+    ch_fixed = hertz[8]
     na = S_a_grid.shape[0]
     # locate a_prev in the (non-uniform) a grid
     if a_prev <= S_a_grid[0]:
@@ -397,7 +441,8 @@ def _fast_loop(path, modes, z0, roughness, hertz, wheel, start, out):
             dt, speed, zw, vw, omega, n_c, f_c, rail.w_star, rail.c_ww,
             rail.c_wf, rail.p_star, rail.c_pw, rail.c_pf, r, ch, alpha,
             beta, c11, wheel.shear_modulus, wheel.mu, wheel.p0, wheel.torque,
-            wheel.mass, wheel.inertia, radius, head)
+            wheel.mass, wheel.inertia, radius, head, hertz.lin_load,
+            hertz.tension)
         psi_res = gres_pw * n_c - head * gres_pp * f_c
         # -- pass B: modal input p at the end of the step; the state at the
         #    end of this step, z = wz + G1 p, predicted on to the next one
@@ -426,7 +471,7 @@ def _fast_loop(path, modes, z0, roughness, hertz, wheel, start, out):
 def _end_of_step(out, i, n_c, f_c, gam, alpha, beta, zw, w_r, us, r, r1, r2,
                  kx):
     """Store step ``i`` and return the patch semi-axis for the next step."""
-    n_pos = max(n_c, 0.0)
+    n_pos = abs(n_c)  # n_c < 0 only where the contact may carry tension
     a = alpha * n_pos ** (1.0 / 3.0)
     _store(out, i, n_c, f_c, gam, a, beta * n_pos ** (1.0 / 3.0), zw, w_r,
            us, r, r1, r2, kx)
@@ -452,11 +497,13 @@ def _store(out, i, n_c, f_c, gam, a, b, zw, w_r, us, r, r1, r2, kx):
 @_njit
 def _wheel_step(dt, speed, zw, vw, omega, n_prev, f_prev, w_star, c_ww,
                 c_wf, p_star, c_pw, c_pf, r, ch, alpha, beta, c11, shear_mod,
-                mu, p0, torque, mass, inertia, radius, head):
+                mu, p0, torque, mass, inertia, radius, head, lin_load,
+                tension):
     """Advance the wheel and solve the contact at the end of one step.
 
     Rail at the end of the step: ``w = w_star + c_ww N + c_wf F`` and
-    ``psi_dot = p_star + c_pw N + c_pf F``.  Wheel: exact first-order-hold
+    ``psi_dot = p_star + c_pw N + c_pf F``; ``lin_load`` and ``tension``
+    select the normal law (:func:`_normal_law`).  Wheel: exact first-order-hold
     update of a free mass and a free rotor.
     """
     f_prev_v = p0 - n_prev
@@ -472,7 +519,8 @@ def _wheel_step(dt, speed, zw, vw, omega, n_prev, f_prev, w_star, c_ww,
     c_gn = head * c_pw / speed
     kc_unit = shear_mod * alpha * beta * c11
     n_c, f_c, ok = _solve_contact(d0, cz + c_ww, c_wf, gam0, c_g, c_gn, ch,
-                                  kc_unit, mu, n_prev, f_prev)
+                                  kc_unit, mu, n_prev, f_prev, lin_load,
+                                  tension)
     zw_new = z_star - cz * n_c
     vw_new = vw + dt / (2.0 * mass) * (2.0 * p0 - n_prev - n_c)
     om_new = om_star - c_om * f_c

@@ -10,7 +10,7 @@ that keeps the wear spectrum of Fig. 4(a) accurate at any speed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -87,6 +87,31 @@ class Numerics:
         Floor of ``(1/R - r'') R``, where a trough is sharper than the wheel.
     wear_dx : float, m
         Spacing of the wear grid (the paper's 0.5 mm).
+    hertz_law : {"hertz", "linear"}
+        Normal contact law: Hertz ``N = C_H d^(3/2)`` (default, the paper)
+        or, to switch that nonlinearity off, its tangent at the static
+        load (docs/model.md §6, level dependence).
+    contact_tension : bool
+        Let the contact carry tension (off: the paper, ``N = 0`` and
+        ``F = 0`` when the wheel leaves the rail).  On, the normal law
+        continues below zero approach (Hertz: ``-C_H |d|^(3/2)``; linear:
+        its straight line) and the creep law is continued as an odd
+        function of ``N``; the lost-contact count still counts the steps
+        with ``N <= 0``.  A diagnostic switch, not a physical model.
+    wear_products : {"full", "linear"}
+        Eq. (8) as it stands (default) or linearised about the steady
+        state: ``D0 (1 + dF/F0 + dgamma/gamma0 - db/b0 - dv_c/v_c0)``, so
+        that the products of fluctuations (``F gamma``, the patch terms)
+        are left out.
+    wear_spreading : {"centre", "carter", "uniform"}
+        Where the wear of one instant goes along the rail
+        (:func:`railcorr.wear.spread`): at the wear centre, after the
+        paper's 0.2 ms mean (default, the paper); or over the patch
+        ``[-a, a]`` about the contact point, with the frictional-power
+        density of Carter's solution or uniformly, from the instantaneous
+        wear (the spreading integrates what the 0.2 ms mean approximates;
+        ``wear_offset`` then plays no part: the spreading carries its own
+        centroid).
     """
 
     dt: float = 1e-5
@@ -105,6 +130,15 @@ class Numerics:
     averaging_window: float = wr.AVERAGING_WINDOW
     curvature_floor: float = 0.05
     wear_dx: float = 0.5e-3
+    # added after the first caches: left out of parameter records at the
+    # defaults (the paper's rules), so that every cache hash is unchanged
+    hertz_law: str = field(default="hertz", metadata={"omit_default": True})
+    contact_tension: bool = field(default=False,
+                                  metadata={"omit_default": True})
+    wear_products: str = field(default="full",
+                               metadata={"omit_default": True})
+    wear_spreading: str = field(default="centre",
+                                metadata={"omit_default": True})
 
     def __post_init__(self):
         def put(name, value):
@@ -129,8 +163,15 @@ class Numerics:
                 1e7, lo_open=True, unit="Hz"))
         for name in ("enrich_elements", "rail_surface_velocity",
                      "contact_shift", "roughness_curvature",
-                     "curvature_in_stiffness", "contact_speed"):
+                     "curvature_in_stiffness", "contact_speed",
+                     "contact_tension"):
             put(name, checks.flag(f"Numerics.{name}", getattr(self, name)))
+        checks.choice("Numerics.hertz_law", self.hertz_law,
+                      ("hertz", "linear"))
+        checks.choice("Numerics.wear_products", self.wear_products,
+                      ("full", "linear"))
+        checks.choice("Numerics.wear_spreading", self.wear_spreading,
+                      wr.SPREADINGS)
         if not isinstance(self.wear_offset, str):
             put("wear_offset", checks.number(
                 "Numerics.wear_offset ('carter', 'none' or a fraction of a)",

@@ -57,6 +57,8 @@ class _Setup:
     curv_floor: float        # floor of the along-rail curvature, 1/m
     c_r2: float              # 1: roughness curvature enters Hertz, 0: not
     ch_fixed: float          # > 0: Hertz constant held at this value
+    lin_load: float          # > 0: Hertz linearised about this load, N
+    tension: float           # 1: the contact may carry tension
     n0: float                # static normal force, N
     f0: float                # steady creep force, N
     gamma0: float            # steady creepage
@@ -72,7 +74,8 @@ class _Setup:
             log_k0=self.k0, log_dk=self.dk, alpha=self.tab_alpha,
             beta=self.tab_beta, ch=self.tab_ch, c11=self.tab_c11,
             curv_floor=self.curv_floor, c_r2=self.c_r2,
-            ch_fixed=self.ch_fixed)
+            ch_fixed=self.ch_fixed, lin_load=self.lin_load,
+            tension=self.tension)
 
     def wheel(self) -> _Wheel:
         """The wheel, the rail head and the friction, for the kernel."""
@@ -166,6 +169,8 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
         c_r2=1.0 if numerics.roughness_curvature else 0.0,
         ch_fixed=(0.0 if numerics.curvature_in_stiffness
                   else float(co.hertz_constant)),
+        lin_load=n0 if numerics.hertz_law == "linear" else 0.0,
+        tension=1.0 if numerics.contact_tension else 0.0,
         n0=n0, f0=f0, gamma0=gamma0)
 
 

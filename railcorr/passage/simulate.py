@@ -190,18 +190,28 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
         vc = S.speed / np.maximum(1.0 - R * r2, numerics.curvature_floor)
     else:
         vc = np.full(S.x.size, S.speed)
-    depth = wr.depth_rate(S.speed, F, gam, b, vc, wear)
-    n_avg = max(1, int(round(numerics.averaging_window / S.dt)))
-    depth_avg = wr.moving_mean(depth, n_avg)
-    x_wear = S.x.copy()
-    if numerics.contact_shift:
-        x_wear = x_wear + R * r1
-    x_wear = x_wear + wr.wear_offset(numerics.wear_offset, a, F, N,
-                                     contact.friction)
+    if numerics.wear_products == "linear":
+        depth = wr.depth_rate_linearised(S.speed, F, gam, b, vc, wear,
+                                         (S.f0, S.gamma0, b[0], S.speed))
+    else:
+        depth = wr.depth_rate(S.speed, F, gam, b, vc, wear)
+    x_contact = S.x + R * r1 if numerics.contact_shift else S.x.copy()
     x_start, x_end = evaluation_window(track, numerics)
     n_grid = int(round((x_end - x_start) / numerics.wear_dx))
     grid = x_start + numerics.wear_dx * np.arange(n_grid)
-    depth_grid, reversals = wr.deposit(x_wear, depth_avg, grid)
+    if numerics.wear_spreading == "centre":
+        # the paper: the 0.2 ms mean, put at the wear centre
+        n_avg = max(1, int(round(numerics.averaging_window / S.dt)))
+        x_wear = x_contact + wr.wear_offset(numerics.wear_offset, a, F, N,
+                                            contact.friction)
+        depth_grid, reversals = wr.deposit(x_wear, wr.moving_mean(
+            depth, n_avg), grid)
+    else:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            q = np.where(N > 0, np.abs(F) / (contact.friction * N), 1.0)
+        depth_grid = wr.spread(x_contact, depth, vc * S.dt, a, q, grid,
+                               numerics.wear_spreading)
+        reversals = int(np.count_nonzero(np.diff(x_contact) <= 0))
     res = PassageResult(
         time=S.dt * np.arange(S.x.size), x=S.x, normal_force=N,
         creep_force=F, creepage=gam, a=a, b=b, contact_speed=vc,

@@ -1,0 +1,329 @@
+"""Why the growth of a year depends on the roughness level (docs/model.md §6).
+
+The linear model (:func:`railcorr.linear.growth_rate`) grows every band
+by the same number of dB whatever the level: its wear is linear in the
+roughness, so scaling the initial spectrum scales the wear and the band
+powers after the year alike (the ratio, the growth in dB, is unchanged).
+The time domain (:func:`railcorr.growth.grow`) is not linear: Hertz's law,
+the patch that follows the roughness curvature, the contact-point shift
+``R r'``, loss of contact and the products of Eq. (8) (``F gamma`` over
+the patch) each make the wear depend on the level.  :func:`level_study`
+grows one year of a traffic from the initial spectrum raised by a few
+offsets, with each of those nonlinearities switched off in turn
+(:data:`SWITCHES`, :class:`railcorr.passage.Numerics` options), and
+returns one tidy table; :func:`linear_levels` gives the linear model's
+rows for the same offsets.
+
+The study computes every level, also outside the range of validity (it
+asks where the model leaves it): its runs use :data:`PERMISSIVE` and the
+table carries, per run, the diagnostic shares and a ``valid`` flag
+against the default :data:`railcorr.validity.VALIDITY`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pandas as pd
+
+from railcorr import growth, linear, params, passage
+from railcorr import roughness as rough
+from railcorr.cache import cached_table, plain
+from railcorr.validity import DIAGNOSTIC_KEYS, VALIDITY, Validity
+
+__all__ = ["OFFSETS_DB", "SWITCHES", "SPREADINGS", "PERMISSIVE",
+           "level_study", "linear_levels", "cached_level_study",
+           "study_record", "growth_law_fits", "linear_without_feedback",
+           "spreading_transfer"]
+
+#: Offsets of the initial spectrum, dB (the issue's +0 ... +20 dB).
+OFFSETS_DB = (0.0, 5.0, 10.0, 15.0, 20.0)
+
+#: Each nonlinearity switched off in turn: label -> Numerics overrides.
+SWITCHES = {
+    "full model": {},
+    "linearised Hertz": {"hertz_law": "linear"},
+    "no patch curvature": {"roughness_curvature": False},
+    "no contact shift": {"contact_shift": False},
+    "tension allowed": {"contact_tension": True},
+    "linearised wear": {"wear_products": "linear"},
+    "all five off": {"hertz_law": "linear", "roughness_curvature": False,
+                     "contact_shift": False, "contact_tension": True,
+                     "wear_products": "linear"},
+}
+
+#: Where the wear of one instant goes: label -> Numerics overrides.
+SPREADINGS = {
+    "spread: Carter": {"wear_spreading": "carter"},
+    "spread: uniform": {"wear_spreading": "uniform"},
+}
+
+#: Thresholds that never stop a run: the study computes every level and
+#: reports the diagnostics instead.
+PERMISSIVE = Validity(lost_contact=1.0, unconverged_contact=1.0,
+                      floored_curvature=1.0, wear_position_reversals=1.0,
+                      patch_outside_filter_table=1.0)
+
+
+def _variants(switches):
+    cases = {**SWITCHES, **SPREADINGS}
+    if switches is None:
+        return cases
+    unknown = [s for s in switches if s not in cases]
+    if unknown or not switches:
+        raise ValueError(f"switches = {switches!r}: each must be one of "
+                         f"{', '.join(map(repr, cases))}")
+    return {s: cases[s] for s in switches}
+
+
+def study_record(track, traffic, offsets_db, switches, n_realisations,
+                 numerics, seed) -> dict:
+    """The parameter record of a level study (the cache key)."""
+    base = growth.parameter_record(
+        track, [traffic], rough.initial_spectrum(), n_realisations, 1, 1.0,
+        seed, numerics, params.CONTACT, params.WEAR,
+        rough.DEFAULT_N_PER_BAND, validity=PERMISSIVE)
+    return {"study": "growth of one year against the initial level",
+            "growth": base,
+            "offsets_db": [float(o) for o in offsets_db],
+            "switches": {k: plain(v) for k, v in _variants(switches).items()},
+            "valid_against": dataclasses.asdict(VALIDITY)}
+
+
+def level_study(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
+                offsets_db=OFFSETS_DB, switches=None, n_realisations=7,
+                numerics=passage.Numerics(), seed=0, executor="process",
+                progress=False) -> pd.DataFrame:
+    """Growth of one year against the initial level, per switch.
+
+    For every switch (:data:`SWITCHES`, :data:`SPREADINGS`) and offset,
+    :func:`railcorr.growth.grow` of one year in one step (the paper's first
+    approach) from ``initial_spectrum() + offset``, the same seeds for all.
+
+    Parameters
+    ----------
+    track : railcorr.params.Track
+    traffic : railcorr.params.Traffic
+        Default: passenger, 130 km/h, 200,000 driven passages a year.
+    offsets_db : sequence of float, dB
+    switches : sequence of str, optional
+        Labels of :data:`SWITCHES` and :data:`SPREADINGS` (default all).
+    n_realisations : int
+    numerics : railcorr.passage.Numerics
+        The base settings; each switch replaces its fields.
+    seed : int
+    executor, progress
+        As :func:`railcorr.growth.grow`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (switch, offset, band): ``switch``, ``offset_db``,
+        ``wavelength_m``, ``nominal_mm``, ``initial_db``,
+        ``growth_db`` (energy mean over the realisations, dB in the year),
+        ``spread_db`` (standard deviation of the realisations' growth),
+        the run's largest share of each diagnostic over the realisations
+        (``share_<key>``, of the passage's time steps) and ``valid``
+        (inside :data:`railcorr.validity.VALIDITY`).
+    """
+    cases = _variants(switches)
+    rows = []
+    for label, over in cases.items():
+        num = dataclasses.replace(numerics, **over)
+        for off in offsets_db:
+            initial = rough.initial_spectrum() + float(off)
+            g = growth.grow(track, traffic, initial=initial,
+                            n_realisations=n_realisations, seed=seed,
+                            executor=executor, progress=progress,
+                            numerics=num, validity=PERMISSIVE,
+                            keep_profiles=False)
+            per = np.stack([r.iloc[:, 1] - r.iloc[:, 0]
+                            for r in g.realisation_spectra])
+            diag = g.diagnostics
+            shares = {}
+            for key in DIAGNOSTIC_KEYS:
+                shares[f"share_{key}"] = max(
+                    d[0].get(key, 0) / max(d[0].get("passage_steps", 1), 1)
+                    for d in diag)
+            valid = all(shares[f"share_{k}"] <= tol
+                        for k, tol in VALIDITY.thresholds().items())
+            spec = g.spectra
+            rows.append(pd.DataFrame({
+                "switch": label, "offset_db": float(off),
+                "wavelength_m": spec.index.to_numpy(),
+                "nominal_mm": rough.nominal_mm(spec.index),
+                "initial_db": spec[0].to_numpy(),
+                "growth_db": (spec[1] - spec[0]).to_numpy(),
+                "spread_db": (per.std(axis=0, ddof=1) if per.shape[0] > 1
+                              else np.zeros(per.shape[1])),
+                **shares, "valid": valid}))
+    return pd.concat(rows, ignore_index=True)
+
+
+def linear_levels(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
+                  offsets_db=OFFSETS_DB) -> pd.DataFrame:
+    """The linear model's growth of one year at the same offsets.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``offset_db``, ``wavelength_m``, ``nominal_mm``,
+        ``growth_db``, ``growth_coherent_db`` (:func:`railcorr.linear.growth_rate`
+        with ``initial = initial_spectrum() + offset``): the same at every
+        offset, to round-off.
+    """
+    rows = []
+    for off in offsets_db:
+        lin = linear.growth_rate(track, traffic,
+                                 initial=rough.initial_spectrum() + float(off))
+        rows.append(pd.DataFrame({
+            "offset_db": float(off), "wavelength_m": lin.index.to_numpy(),
+            "nominal_mm": lin["nominal_mm"].to_numpy(),
+            "growth_db": lin["growth_db_per_year"].to_numpy(),
+            "growth_coherent_db": lin["growth_coherent_db_per_year"]
+            .to_numpy()}))
+    return pd.concat(rows, ignore_index=True)
+
+
+def cached_level_study(name: str, directory=None, **kwargs):
+    """:func:`level_study` through :func:`railcorr.cache.cached_table`.
+
+    ``kwargs`` as :func:`level_study` (``executor`` and ``progress`` do not
+    enter the record).  Returns ``(table, meta, reused)``.
+    """
+    kw = dict(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
+              offsets_db=OFFSETS_DB, switches=None, n_realisations=7,
+              numerics=passage.Numerics(), seed=0)
+    kw.update(kwargs)
+    record = study_record(kw["track"], kw["traffic"], kw["offsets_db"],
+                          kw["switches"], kw["n_realisations"],
+                          kw["numerics"], kw["seed"])
+    table, meta, reused = cached_table(
+        name, record, lambda: level_study(**kw), directory)
+    return table, meta, reused
+
+
+def growth_law_fits(mean: pd.DataFrame, steps: pd.DataFrame,
+                    bands_mm=(40.0, 31.5, 25.0, 16.0)) -> pd.DataFrame:
+    """Exponential against additive growth over a run's valid years.
+
+    Two laws fitted by least squares to each band's level over the steps
+    of a growth run (e.g. the committed site run ``04_site_22yr``):
+
+    - exponential (coherent feedback, the rail's own roughness grows):
+      ``L(t) = L0 + g t`` in dB, i.e. the amplitude ``A0 10^(g t/20)``;
+    - additive (the same wear added passage after passage, incoherent with
+      the roughness): the amplitude ``A(t) = A0 + c t``.
+
+    Parameters
+    ----------
+    mean : pandas.DataFrame
+        Band levels, dB re 1 um, bands x steps.
+    steps : pandas.DataFrame
+        The run's step table (column ``years``).
+    bands_mm : sequence of float
+        Nominal bands to fit.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: nominal band (mm); columns ``rate_db_per_year`` (g),
+        ``rms_exponential_db``, ``rms_additive_db`` (residuals in dB),
+        ``additive_rate_db_per_year_at_end`` (the additive law's slope in
+        dB a year at the last step, ``20 log10(e) c / A``), and the fitted
+        levels ``exponential_<i>``/``additive_<i>`` at every step ``i``.
+    """
+    t = steps["years"].to_numpy(dtype=float)
+    nominal = rough.nominal_mm(mean.index)
+    rows = {}
+    for mm in bands_mm:
+        i = int(np.argmin(np.abs(np.asarray(nominal) - mm)))
+        level = mean.iloc[i].to_numpy(dtype=float)
+        g, l0 = np.polyfit(t, level, 1)
+        exp_fit = l0 + g * t
+        amp = 10 ** (level / 20)
+        c, a0 = np.polyfit(t, amp, 1)
+        add_amp = a0 + c * t
+        if np.any(add_amp <= 0):
+            raise ValueError(f"band {mm:g} mm: the additive fit crosses zero")
+        add_fit = 20 * np.log10(add_amp)
+        rows[float(mm)] = {
+            "rate_db_per_year": g,
+            "rms_exponential_db": float(np.sqrt(np.mean((level - exp_fit)
+                                                        ** 2))),
+            "rms_additive_db": float(np.sqrt(np.mean((level - add_fit) ** 2))),
+            "additive_rate_db_per_year_at_end": float(
+                20 / np.log(10) * c / add_amp[-1]),
+            **{f"exponential_{k}": v for k, v in enumerate(exp_fit)},
+            **{f"additive_{k}": v for k, v in enumerate(add_fit)}}
+    out = pd.DataFrame(rows).T
+    out.index.name = "band, mm"
+    return out
+
+
+def linear_without_feedback(mean: pd.DataFrame, steps: pd.DataFrame,
+                            traffic, track=params.SILENT_TRACK
+                            ) -> pd.DataFrame:
+    """The linear model over a run's times, in one step (no feedback).
+
+    :func:`railcorr.linear.growth_rate` from the run's initial spectrum
+    with ``years`` = each step's time in one step: the wear of the first
+    rail repeated passage after passage, never acting on the roughness it
+    made.  Its first-order (coherent) part is tiny on the Silent Track; its
+    sidebands add amplitude linearly in time (power as ``t^2``): additive
+    growth.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Band levels, dB re 1 um, bands x steps (step 0 the initial).
+    """
+    init = mean.iloc[:, 0]
+    cols = {0: init.to_numpy(dtype=float)}
+    for k, t in enumerate(steps["years"].to_numpy(dtype=float)):
+        if k == 0:
+            continue
+        lin = linear.growth_rate(track, traffic, initial=init, years=t)
+        cols[k] = lin["after_db"].to_numpy()
+    return pd.DataFrame(cols, index=mean.index)
+
+
+def spreading_transfer(wavelengths_m, traffic=params.PASSENGER_TRAFFIC,
+                       contact=params.CONTACT,
+                       averaging_window=passage.Numerics().averaging_window
+                       ) -> pd.DataFrame:
+    """How each rule of where the wear goes filters a wavelength, dB.
+
+    At the static patch of ``traffic``'s wheelset (semi-axis ``a0``,
+    traction ratio ``q0 = F0/(mu N0)``): the paper's 0.2 ms mean (a
+    moving mean over ``v T``, ``sin(k v T/2)/(k v T/2)``), Carter's
+    spreading and the uniform one (:func:`railcorr.wear.spread_transfer`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: wavelength (m); columns ``paper 0.2 ms mean``,
+        ``spread: Carter``, ``spread: uniform`` (``20 log10 |H|``), and the
+        attributes ``a0_m``, ``q0``.
+    """
+    from railcorr import contact as hz
+    from railcorr import wear as wr
+
+    ws = traffic.wheelset
+    lam = np.asarray(wavelengths_m, dtype=float)
+    k = 2 * np.pi / lam
+    n0 = ws.static_load
+    co = hz.hertz_coefficients(1.0 / ws.wheel_radius,
+                               hz.curvature_sum_across(contact), contact)
+    a0 = float(co.alpha) * n0 ** (1 / 3)
+    q0 = ws.traction_per_wheel / (contact.friction * n0)
+    half = 0.5 * params.kmh(traffic.speed_kmh) * averaging_window
+    out = pd.DataFrame({
+        "paper 0.2 ms mean": np.sinc(k * half / np.pi),
+        "spread: Carter": np.abs(wr.spread_transfer(k, a0, "carter", q0)),
+        "spread: uniform": np.abs(wr.spread_transfer(k, a0, "uniform")),
+    }, index=pd.Index(lam, name="wavelength_m"))
+    out = 20 * np.log10(np.maximum(np.abs(out), 1e-6))
+    out.attrs.update(a0_m=a0, q0=q0)
+    return out

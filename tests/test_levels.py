@@ -1,0 +1,264 @@
+"""Level dependence of the growth: the switches that turn each nonlinearity
+off, the spreading of the wear over the patch, the level study's table and
+the growth-law fits (docs/model.md §6, level dependence; §9 options).
+
+Passages run on a 20-bay model with 4 evaluated bays, as in
+tests/test_passage.py.
+"""
+
+import dataclasses
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import special
+
+from railcorr import levels, params, passage
+from railcorr import roughness as rough
+from railcorr import wear as wr
+from railcorr.cache import plain
+
+TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
+WHEEL = params.ICM3_PASSENGER
+SHORT = passage.Numerics(evaluated_bays=4)
+
+
+def _rough(scale, seed=3):
+    p = rough.synthesize(rough.initial_spectrum(), length_m=TRACK.length,
+                         seed=seed)
+    return rough.Profile(x=p.x, r=scale * p.r)
+
+
+def _run(scale, **over):
+    return passage.simulate(TRACK, WHEEL, _rough(scale),
+                            numerics=dataclasses.replace(SHORT, **over),
+                            validity=None)
+
+
+def _dynamic(res, key):
+    sel = (res.x >= res.wear_x[0]) & (res.x <= res.wear_x[-1])
+    v = getattr(res, key)[sel]
+    return v - v.mean()
+
+
+# ---------------------------------------------------------------------------
+# Numerics options: defaults leave the records, bad values are refused
+# ---------------------------------------------------------------------------
+
+def test_new_options_at_their_defaults_leave_the_record_unchanged():
+    rec = plain(passage.Numerics())
+    for name in ("hertz_law", "contact_tension", "wear_products",
+                 "wear_spreading"):
+        assert name not in rec
+    assert plain(passage.Numerics(hertz_law="linear"))["hertz_law"] == "linear"
+
+
+@pytest.mark.parametrize("field, value", [
+    ("hertz_law", "hooke"), ("wear_products", "none"),
+    ("wear_spreading", "patch"), ("contact_tension", "yes")])
+def test_bad_options_are_refused(field, value):
+    with pytest.raises((ValueError, TypeError), match=field):
+        passage.Numerics(**{field: value})
+
+
+# ---------------------------------------------------------------------------
+# the switches in a passage
+# ---------------------------------------------------------------------------
+
+def test_linearised_hertz_equals_hertz_to_first_order():
+    """At 1 % of the initial roughness the dynamic normal force of the
+    tangent spring equals Hertz's within 1 %; at 10x the roughness
+    Hertz's curvature shows (several % of the fluctuation)."""
+    def rel(scale):
+        a = _dynamic(_run(scale), "normal_force")
+        b = _dynamic(_run(scale, hertz_law="linear"), "normal_force")
+        return np.sqrt(np.mean((a - b) ** 2) / np.mean(a ** 2))
+
+    small, large = rel(0.01), rel(10.0)
+    assert small < 0.01
+    assert large > 5 * small and large > 0.02
+
+
+def test_tension_allowed_changes_nothing_while_contact_holds():
+    base, tens = _run(1.0), _run(1.0, contact_tension=True)
+    assert base.diagnostics["lost_contact_steps"] == 0
+    np.testing.assert_array_equal(base.normal_force, tens.normal_force)
+    np.testing.assert_array_equal(base.wear_depth, tens.wear_depth)
+
+
+def test_tension_allowed_carries_negative_load_where_contact_is_lost():
+    base, tens = _run(10.0), _run(10.0, contact_tension=True)
+    lost = base.diagnostics["lost_contact_steps"]
+    assert lost > 0
+    assert base.normal_force.min() == 0.0
+    assert tens.normal_force.min() < 0.0
+    assert tens.diagnostics["lost_contact_steps"] > 0     # still counted
+    diff = np.abs(base.wear_depth - tens.wear_depth).max()
+    assert diff > 0.01 * np.abs(base.wear_depth).max()
+
+
+def test_linearised_wear_drops_the_products_of_fluctuations():
+    """Eq. (8) linearised about the static steady state against Eq. (8),
+    on the roughness-driven wear (the smooth rail's run subtracted).  The
+    smooth rail's own bay-periodic fluctuation (the creepage's is large)
+    multiplies the roughness-driven one in Eq. (8), so the two differ by
+    ~14 % at 1 % roughness; the products of roughness-driven fluctuations
+    add to it as the level rises (~70 % at the initial roughness)."""
+    smooth = _run(0.0), _run(0.0, wear_products="linear")
+
+    def rel(scale):
+        a, b = _run(scale), _run(scale, wear_products="linear")
+        da = a.wear_depth - smooth[0].wear_depth
+        db = b.wear_depth - smooth[1].wear_depth
+        return np.sqrt(np.mean((da - db) ** 2) / np.mean(da ** 2))
+
+    small, large = rel(0.01), rel(1.0)
+    assert small < 0.2
+    assert large > 3 * small
+
+
+def test_depth_rate_linearised_at_the_steady_state_is_eq8():
+    steady = (1200.0, 1e-4, 5e-3, 36.0)
+    d0 = wr.depth_rate(36.0, *steady[:2], steady[2], steady[3], params.WEAR)
+    lin = wr.depth_rate_linearised(36.0, *steady[:2], steady[2], steady[3],
+                                   params.WEAR, steady)
+    assert lin == pytest.approx(float(d0), rel=1e-12)
+    # and linear: doubling a fluctuation doubles its effect
+    f = [1200.0 * (1 + e) for e in (0.01, 0.02)]
+    d = [float(wr.depth_rate_linearised(36.0, fi, 1e-4, 5e-3, 36.0,
+                                        params.WEAR, steady)) - lin
+         for fi in f]
+    assert d[1] == pytest.approx(2 * d[0], rel=1e-9)
+
+
+def test_patch_spreading_keeps_the_wear_of_a_passage():
+    a, b = _run(1.0), _run(1.0, wear_spreading="carter")
+    # Carter's slip zone is thin at the passenger's traction: the same mean
+    assert b.wear_depth.mean() == pytest.approx(a.wear_depth.mean(),
+                                                rel=0.02)
+    diff = np.abs(a.wear_depth - b.wear_depth).max()
+    assert diff > 0.01 * np.abs(a.wear_depth).max()
+
+
+# ---------------------------------------------------------------------------
+# the spreading over the patch
+# ---------------------------------------------------------------------------
+
+DX = 0.5e-3
+GRID = np.arange(0.0, 0.3, DX)
+XC = np.arange(-0.05, 0.35, 1e-4)
+INNER = slice(60, -60)
+
+
+@pytest.mark.parametrize("kind, q", [("uniform", 1.0), ("carter", 1.0),
+                                     ("carter", 0.3), ("carter", 0.04)])
+def test_spread_of_a_constant_is_the_constant(kind, q):
+    out = wr.spread(XC, np.full(XC.size, 2e-9), 1e-4, 7.5e-3, q, GRID, kind)
+    np.testing.assert_allclose(out[INNER], 2e-9, rtol=1e-9)
+
+
+@pytest.mark.parametrize("kind", ["uniform", "carter"])
+def test_spread_conserves_the_worn_volume(kind):
+    rng = np.random.default_rng(1)
+    xc = np.sort(rng.uniform(0.05, 0.25, 4000))
+    depth = rng.uniform(0, 1e-9, xc.size)
+    travel = rng.uniform(0.5e-4, 1.5e-4, xc.size)
+    a = rng.uniform(5e-3, 9e-3, xc.size)
+    q = rng.uniform(0, 1, xc.size)
+    out = wr.spread(xc, depth, travel, a, q, GRID, kind)
+    assert out.sum() * DX == pytest.approx(np.sum(depth * travel), rel=1e-9)
+
+
+@pytest.mark.parametrize("wavelength", [0.0315, 0.020, 0.016, 0.0125])
+@pytest.mark.parametrize("kind", ["uniform", "carter"])
+def test_spread_of_a_sine_is_attenuated_by_the_analytic_transfer(
+        kind, wavelength):
+    """Uniform: sin(ka)/(ka); Carter at full sliding (q = 1):
+    2 (J1(ka) + i J2(ka))/(ka); times the grid cell's mean sinc(k dx/2)."""
+    a, k = 7.5e-3, 2 * np.pi / wavelength
+    depth = 1.0 + 0.1 * np.cos(k * XC)
+    out = wr.spread(XC, depth, 1e-4, a, 1.0, GRID, kind)
+    ka = k * a
+    h = (np.sin(ka) / ka if kind == "uniform"
+         else 2 * (special.j1(ka) + 1j * special.jv(2, ka)) / ka)
+    np.testing.assert_allclose(wr.spread_transfer(k, a, kind, 1.0), h,
+                               atol=1e-12)
+    h = h * np.sinc(k * DX / 2 / np.pi)
+    expect = 1.0 + 0.1 * np.real(h * np.exp(1j * k * GRID))
+    np.testing.assert_allclose(out[INNER], expect[INNER], atol=1e-5)
+
+
+def test_carter_transfer_below_full_sliding_has_carters_centroid():
+    """The phase of the transfer at long waves is the power centroid."""
+    k = 2 * np.pi / 1.0
+    for q in (0.1, 0.5, 0.9):
+        h = complex(wr.spread_transfer(k, 7.5e-3, "carter", q))
+        centroid = -np.angle(h) / (k * 7.5e-3)
+        assert centroid == pytest.approx(float(wr.carter_power_centroid(q)),
+                                         abs=2e-3)
+
+
+# ---------------------------------------------------------------------------
+# the study's table, the linear model's rows and the growth-law fits
+# ---------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def small_study():
+    kw = dict(track=TRACK, offsets_db=(0.0, 10.0),
+              switches=["full model", "linearised Hertz"], n_realisations=2,
+              numerics=passage.Numerics(evaluated_bays=2), executor="serial")
+    return kw, levels.level_study(seed=0, **kw)
+
+
+def test_level_study_table_shape(small_study):
+    kw, tab = small_study
+    bands = rough.initial_spectrum().index.size
+    assert len(tab) == 2 * 2 * bands
+    assert set(tab["switch"]) == {"full model", "linearised Hertz"}
+    assert sorted(set(tab["offset_db"])) == [0.0, 10.0]
+    # the initial levels are the offset spectra
+    first = tab[tab["switch"] == "full model"].groupby("offset_db")
+    init = first["initial_db"].mean()
+    assert init[10.0] - init[0.0] == pytest.approx(10.0, abs=1e-9)
+    assert (tab["spread_db"] >= 0).all() and tab["growth_db"].notna().all()
+
+
+def test_level_study_is_reproducible_per_seed(small_study):
+    kw, tab = small_study
+    again = levels.level_study(seed=0, **{**kw, "switches": ["full model"],
+                                          "offsets_db": (0.0,)})
+    other = levels.level_study(seed=5, **{**kw, "switches": ["full model"],
+                                          "offsets_db": (0.0,)})
+    mine = tab[(tab["switch"] == "full model") & (tab["offset_db"] == 0.0)]
+    np.testing.assert_array_equal(again["growth_db"].to_numpy(),
+                                  mine["growth_db"].to_numpy())
+    assert not np.allclose(other["growth_db"], mine["growth_db"])
+
+
+def test_unknown_switch_is_refused():
+    with pytest.raises(ValueError, match="switches"):
+        levels.level_study(switches=["no Hertz"], executor="serial")
+
+
+def test_linear_model_growth_does_not_depend_on_the_level():
+    lin = levels.linear_levels(offsets_db=(0.0, 20.0))
+    g = lin.pivot(index="wavelength_m", columns="offset_db",
+                  values="growth_db")
+    assert np.abs(g[20.0] - g[0.0]).max() < 1e-9
+    assert g[0.0].abs().max() > 0.5           # and it does grow
+
+
+def test_growth_law_fits_tell_exponential_from_additive():
+    t = np.linspace(0, 5, 11)
+    steps = pd.DataFrame({"years": t})
+    idx = pd.Index([0.0315, 0.016], name="wavelength_m")
+    exp_levels = pd.DataFrame([0 + 2 * t, -5 + 3 * t], index=idx)
+    add_levels = pd.DataFrame([20 * np.log10(1 + 2 * t),
+                               20 * np.log10(0.5 + t)], index=idx)
+    fe = levels.growth_law_fits(exp_levels, steps, bands_mm=(31.5, 16.0))
+    fa = levels.growth_law_fits(add_levels, steps, bands_mm=(31.5, 16.0))
+    assert fe.loc[31.5, "rate_db_per_year"] == pytest.approx(2.0)
+    assert (fe["rms_exponential_db"] < 1e-9).all()
+    assert (fe["rms_additive_db"] > 0.1).all()
+    assert (fa["rms_additive_db"] < 1e-9).all()
+    assert (fa["rms_exponential_db"] > 0.1).all()
