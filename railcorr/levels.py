@@ -29,12 +29,12 @@ import pandas as pd
 
 from railcorr import growth, linear, params, passage
 from railcorr import roughness as rough
-from railcorr.cache import cached_table, plain
+from railcorr.cache import cached_table, plain, read_table
 from railcorr.validity import DIAGNOSTIC_KEYS, VALIDITY, Validity
 
 __all__ = ["OFFSETS_DB", "SWITCHES", "SPREADINGS", "PERMISSIVE",
            "level_study", "linear_levels", "cached_level_study",
-           "study_record", "growth_law_fits", "linear_without_feedback",
+           "study_record", "read_level_study", "growth_law_fits", "linear_without_feedback",
            "spreading_transfer"]
 
 #: Offsets of the initial spectrum, dB (the issue's +0 ... +20 dB).
@@ -186,11 +186,39 @@ def linear_levels(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
     return pd.concat(rows, ignore_index=True)
 
 
+def _encode(table: pd.DataFrame, labels) -> pd.DataFrame:
+    """The study's table as numbers (a cache holds numbers only): the
+    switch as its position in ``labels``, ``valid`` as 0/1."""
+    code = {k: i for i, k in enumerate(labels)}
+    out = table.assign(switch=table["switch"].map(code).astype(int),
+                       valid=table["valid"].astype(int))
+    out.index.name = "row"
+    return out.rename(columns={"switch": "switch_code"})
+
+
+def _decode(table: pd.DataFrame, labels) -> pd.DataFrame:
+    out = table.rename(columns={"switch_code": "switch"}).reset_index(
+        drop=True)
+    num = [c for c in out.columns if c not in ("switch", "valid")]
+    out[num] = out[num].astype(float)
+    out["switch"] = [list(labels)[int(i)] for i in out["switch"]]
+    out["valid"] = out["valid"].astype(bool)
+    return out
+
+
 def cached_level_study(name: str, directory=None, **kwargs):
     """:func:`level_study` through :func:`railcorr.cache.cached_table`.
 
     ``kwargs`` as :func:`level_study` (``executor`` and ``progress`` do not
-    enter the record).  Returns ``(table, meta, reused)``.
+    enter the record).  The cache holds numbers only: the switch as its
+    position among the record's ``switches``, ``valid`` as 0/1
+    (:func:`read_level_study` reads it back).
+
+    Returns
+    -------
+    (pandas.DataFrame, dict, bool)
+        The table as :func:`level_study` returns it, the sidecar, and
+        whether the cache was reused.
     """
     kw = dict(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
               offsets_db=OFFSETS_DB, switches=None, n_realisations=7,
@@ -199,9 +227,22 @@ def cached_level_study(name: str, directory=None, **kwargs):
     record = study_record(kw["track"], kw["traffic"], kw["offsets_db"],
                           kw["switches"], kw["n_realisations"],
                           kw["numerics"], kw["seed"])
+    labels = list(record["switches"])
     table, meta, reused = cached_table(
-        name, record, lambda: level_study(**kw), directory)
-    return table, meta, reused
+        name, record, lambda: _encode(level_study(**kw), labels), directory)
+    return _decode(table, labels), meta, reused
+
+
+def read_level_study(name: str, directory=None):
+    """A committed level study without recomputing: ``(table, meta)``.
+
+    ``None`` when the cache is absent.
+    """
+    got = read_table(name, directory)
+    if got is None:
+        return None
+    table, meta = got
+    return _decode(table, meta["parameters"]["switches"]), meta
 
 
 def growth_law_fits(mean: pd.DataFrame, steps: pd.DataFrame,

@@ -235,6 +235,24 @@ def test_level_study_is_reproducible_per_seed(small_study):
     assert not np.allclose(other["growth_db"], mine["growth_db"])
 
 
+def test_cached_study_reads_back_as_computed(small_study, tmp_path):
+    kw, tab = small_study
+    got, meta, reused = levels.cached_level_study("lv", directory=tmp_path,
+                                                  **kw)
+    assert not reused
+    back, meta2 = levels.read_level_study("lv", directory=tmp_path)
+    assert meta2["hash"] == meta["hash"]
+    pd.testing.assert_frame_equal(back, got)
+    cols = ["switch", "offset_db", "nominal_mm", "valid"]
+    pd.testing.assert_frame_equal(back[cols], tab[cols])
+    np.testing.assert_allclose(back["growth_db"], tab["growth_db"],
+                               rtol=1e-10, atol=1e-10)
+    again, _, reused = levels.cached_level_study("lv", directory=tmp_path,
+                                                 **kw)
+    assert reused
+    pd.testing.assert_frame_equal(again, back)
+
+
 def test_unknown_switch_is_refused():
     with pytest.raises(ValueError, match="switches"):
         levels.level_study(switches=["no Hertz"], executor="serial")
