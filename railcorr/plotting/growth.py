@@ -4,8 +4,8 @@ Only draws and tabulates what :func:`railcorr.growth.grow` computes: the
 spectra after a year of traffic (the paper's Fig. 4(b)), the difference
 between one and several growth steps, the spectra over several years, the
 growth against the wear coefficient (computed by
-:func:`railcorr.growth.growth_versus_scale`) and where along a bay the
-largest wear falls.  The helpers hold no physics beyond re-analysing the stored profiles
+:func:`railcorr.growth.growth_versus_scale`), where along a bay the
+largest wear falls, and the level study of :mod:`railcorr.levels`.  The helpers hold no physics beyond re-analysing the stored profiles
 with :func:`railcorr.roughness.band_levels`.
 """
 
@@ -22,7 +22,8 @@ from railcorr.plotting.roughness import band_axis
 
 __all__ = ["change_table", "wear_maximum_offsets", "plot_growth_spectra",
            "plot_step_difference", "plot_years", "plot_growth_versus_cw",
-           "plot_wear_offsets"]
+           "plot_wear_offsets", "plot_level_growth", "plot_spreading",
+           "plot_growth_law"]
 
 
 def _nominal_index(index) -> pd.Index:
@@ -238,3 +239,127 @@ def plot_wear_offsets(offsets_m: Mapping[str, np.ndarray], spacing_m: float,
     if title:
         ax.set_title(title)
     return ax
+
+
+def plot_level_growth(study: pd.DataFrame, linear: pd.DataFrame,
+                      bands_mm: Sequence[float] = (40.0, 31.5, 16.0, 12.5),
+                      switches: Sequence[str] | None = None):
+    """Growth of one year against the initial level, one panel per band.
+
+    Parameters
+    ----------
+    study : pandas.DataFrame
+        :func:`railcorr.levels.level_study`'s table.
+    linear : pandas.DataFrame
+        :func:`railcorr.levels.linear_levels`' table.
+    bands_mm : sequence of float
+        Nominal bands, one panel each.
+    switches : sequence of str, optional
+        The switches drawn (default all in ``study``).  Runs outside the
+        range of validity are drawn with open markers.
+    """
+    switches = list(dict.fromkeys(study["switch"])) if switches is None \
+        else list(switches)
+    fig, axes = plt.subplots(1, len(bands_mm), figsize=(3.2 * len(bands_mm),
+                                                        3.6),
+                             layout="constrained", sharex=True)
+    for ax, mm in zip(np.atleast_1d(axes), bands_mm):
+        for c, sw in enumerate(switches):
+            d = study[(study["switch"] == sw)
+                      & np.isclose(study["nominal_mm"], mm)]
+            d = d.sort_values("offset_db")
+            line, = ax.plot(d["offset_db"], d["growth_db"], color=f"C{c}",
+                            lw=1.2, label=sw)
+            ok = d["valid"].to_numpy(dtype=bool)
+            ax.plot(d["offset_db"][ok], d["growth_db"][ok], "o", ms=4,
+                    color=line.get_color())
+            ax.plot(d["offset_db"][~ok], d["growth_db"][~ok], "o", ms=5,
+                    mfc="none", color=line.get_color())
+        lin = linear[np.isclose(linear["nominal_mm"], mm)].sort_values(
+            "offset_db")
+        ax.plot(lin["offset_db"], lin["growth_db"], "k--", lw=1.5,
+                label="railcorr.linear")
+        ax.axhline(0, color="0.6", lw=0.6)
+        ax.set_title(f"{mm:g} mm band")
+        ax.set_xlabel("initial spectrum + offset, dB")
+    np.atleast_1d(axes)[0].set_ylabel("growth in one year, dB")
+    np.atleast_1d(axes)[-1].legend(fontsize=7, loc="upper left")
+    fig.suptitle("growth against the initial level (open markers: outside "
+                 "the range of validity)", fontsize=10)
+    return fig
+
+
+def plot_spreading(transfer: pd.DataFrame, study: pd.DataFrame,
+                   offset_db: float = 0.0,
+                   cases: Sequence[str] = ("full model", "spread: Carter",
+                                           "spread: uniform")):
+    """Where the wear of one instant goes: filters and their growth.
+
+    Left: the filter of each rule against wavelength
+    (:func:`railcorr.levels.spreading_transfer`, dB).  Right: the growth of
+    one year per band at ``offset_db`` for each rule (rows of the level
+    study).
+    """
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.8),
+                                 layout="constrained")
+    for c, col in enumerate(transfer.columns):
+        a1.plot(transfer.index * 1e3, transfer[col], color=f"C{c}",
+                label=col)
+    a1.set_xscale("log")
+    a1.invert_xaxis()
+    a1.set_ylim(-25, 2)
+    a1.axvspan(12.5, 20, color="0.9")
+    a1.set_xlabel("wavelength, mm")
+    a1.set_ylabel("|H|, dB")
+    a1.legend(fontsize=8)
+    a1.set_title(f"filter on the wear (a0 = {transfer.attrs.get('a0_m', 0) * 1e3:.1f} mm, "
+                 f"q0 = {transfer.attrs.get('q0', 0):.3f})", fontsize=9)
+    for c, case in enumerate(cases):
+        d = study[(study["switch"] == case)
+                  & np.isclose(study["offset_db"], offset_db)]
+        d = d.sort_values("wavelength_m")
+        a2.errorbar(d["wavelength_m"] * 1e3, d["growth_db"],
+                    yerr=d["spread_db"], color=f"C{c}", marker="o", ms=3,
+                    capsize=2, label="paper: 0.2 ms mean at the wear centre"
+                    if case == "full model" else case)
+    band_axis(a2, study["wavelength_m"].drop_duplicates().sort_values(),
+              ylabel="growth in one year, dB")
+    a2.legend(fontsize=8)
+    a2.set_title(f"growth of one year, initial spectrum + {offset_db:g} dB",
+                 fontsize=9)
+    return fig
+
+
+def plot_growth_law(mean: pd.DataFrame, steps: pd.DataFrame,
+                    fits: pd.DataFrame, linear: pd.DataFrame | None = None):
+    """Band levels over a run's steps with the exponential and additive fits.
+
+    ``fits`` is :func:`railcorr.levels.growth_law_fits` of ``mean`` and
+    ``steps``; ``linear`` (optional) the linear model without feedback
+    (:func:`railcorr.levels.linear_without_feedback`), dashed.
+    """
+    t = steps["years"].to_numpy(dtype=float)
+    n = t.size
+    nominal = np.asarray(rough.nominal_mm(mean.index))
+    fig, ax = plt.subplots(figsize=(6.5, 4.0), layout="constrained")
+    for c, (mm, row) in enumerate(fits.iterrows()):
+        i = int(np.argmin(np.abs(nominal - mm)))
+        ax.plot(t, mean.iloc[i], "o", color=f"C{c}", ms=4,
+                label=f"{mm:g} mm (model)")
+        ax.plot(t, [row[f"exponential_{k}"] for k in range(n)], "-",
+                color=f"C{c}", lw=1.2)
+        ax.plot(t, [row[f"additive_{k}"] for k in range(n)], ":",
+                color=f"C{c}", lw=1.5)
+        if linear is not None:
+            ax.plot(t, linear.iloc[i].to_numpy(), "--", color=f"C{c}",
+                    lw=1.0, alpha=0.7)
+    ax.plot([], [], "k-", label="exponential fit (dB linear in time)")
+    ax.plot([], [], "k:", label="additive fit (amplitude linear in time)")
+    if linear is not None:
+        ax.plot([], [], "k--", alpha=0.7,
+                label="railcorr.linear, one step (no feedback)")
+    ax.set_xlabel("years")
+    ax.set_ylabel("band level, dB re 1 um")
+    ax.legend(fontsize=7)
+    ax.set_title("exponential or additive growth?", fontsize=10)
+    return fig
