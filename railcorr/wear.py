@@ -223,9 +223,9 @@ SPREADINGS = ("centre", "carter", "uniform")
 
 def _carter_zone(q):
     """Carter's slip zone ``[lo, hi]`` (units of a) and its d, c."""
-    c = np.sqrt(np.clip(1.0 - q, 0.0, 1.0))
+    c = np.sqrt(np.clip(1.0 - np.asarray(q, dtype=float), 0.0, 1.0))
     d = 1.0 - c
-    return -1.0 + 0.0 * c, d - c, d, c
+    return np.full_like(c, -1.0), d - c, d, c
 
 
 @functools.lru_cache(maxsize=1)
