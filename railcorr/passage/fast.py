@@ -13,21 +13,18 @@ import numpy as np
 from railcorr import track as trk
 from railcorr.params import Track
 from railcorr.passage.kernel import _fast_loop, _Path, _Start, _TrackModes
-from railcorr.passage.modes import _element_tables, _modes, complex_modes
+from railcorr.passage.modes import _element_tables, complex_modes
 from railcorr.passage.settings import Numerics
 from railcorr.passage.setup import _quasi_static_start, _Setup
 
 
 def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     f_max = numerics.f_max_hz if numerics.f_max_hz is not None else math.inf
-    cm = complex_modes(track, f_max)
+    cm = complex_modes(track, f_max, numerics.eigen_method)
     model = trk.build(track)
     out = np.zeros((12, S.x.size))
     u0, v0, vw0 = _quasi_static_start(S, model)
-    md = _modes(track, f_max)
-    mu0 = md.shapes.T @ (model.M @ u0)
-    mv0 = md.shapes.T @ (model.M @ v0)
-    z0 = cm.Vinv @ np.concatenate([mu0, mv0])
+    z0 = cm.start(model, u0, v0)
     elem, Gw, Gv = _element_tables(S.dofs, cm, S.dt)
     path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs, nw=S.nw,
                  npsi=S.npsi, g_el=S.g_el)

@@ -16,8 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from railcorr import checks
 from railcorr import track as trk
 from railcorr.params import Track
+from railcorr.passage.eigen import refined_modes
 from railcorr.passage.setup import _static_lu
 
 
@@ -29,6 +31,7 @@ class _ComplexModes:
     Rw: np.ndarray       # (n_dof, k) displacement output
     Rv: np.ndarray       # (n_dof, k) velocity output
     Vinv: np.ndarray     # (k, 2 m) modal state -> complex-mode state
+                         # (None when refined: see start)
     Rw_weighted: np.ndarray  # Rw * weight (the kernel's outputs)
     Rv_weighted: np.ndarray
     g_res_x: np.ndarray  # positions in one bay for the residual flexibility
@@ -37,6 +40,24 @@ class _ComplexModes:
                          # psi/moment (1/(N m))
     spacing: float
     n_modes: int
+    method: str = "dense"  # how the damped problem was solved
+    shapes: np.ndarray = None  # (n_dof, m) the undamped modes (dense)
+
+    def start(self, model, u0, v0):
+        """The complex-mode state of the track state ``(u0, v0)``.
+
+        Dense: ``Vinv`` of the modal state ``(shapes^T M u0, shapes^T M v0)``.
+        Refined (all modes, ``Lin`` scaled so that
+        ``Lin_q^T (2 lam_q M + C) Lin_q = 1``): the left eigenvectors of the
+        symmetric problem give it in the FE DOFs,
+        ``z_q = Lin_q^T ((lam_q M + C) u0 + M v0)``.
+        """
+        if self.Vinv is None:
+            return (self.Lin.T @ (model.C @ u0 + model.M @ v0)
+                    + self.lam * (self.Lin.T @ (model.M @ u0)))
+        mu0 = self.shapes.T @ (model.M @ u0)
+        mv0 = self.shapes.T @ (model.M @ v0)
+        return self.Vinv @ np.concatenate([mu0, mv0])
 
 
 @functools.lru_cache(maxsize=8)
@@ -45,19 +66,15 @@ def _modes(track: Track, f_max_hz: float):
     return trk.modes(track, f_max_hz)
 
 
-@functools.lru_cache(maxsize=8)
-def complex_modes(track: Track, f_max_hz: float) -> _ComplexModes:
-    """Complex modes of the track reduced to its undamped modes < f_max_hz.
+def _dense(om2, Cm, phi):
+    """The reduced first-order problem solved densely (``scipy.linalg.eig``).
 
-    Cached per (track, f_max_hz): every passage on the same track reuses
-    them.
+    Returns the kept eigenvalues (upper half-plane and real), their weights
+    (2 for a conjugate pair, 1 for a real one), the input and output
+    matrices ``Lin``, ``Rw``, ``Rv`` in the FE DOFs and ``Vinv`` (rows of
+    the inverse eigenvector matrix, over the modal state).
     """
-    model = trk.build(track)
-    md = _modes(track, f_max_hz)
-    phi = md.shapes
-    m = phi.shape[1]
-    om2 = md.omega ** 2
-    Cm = phi.T @ (model.C @ phi)
+    m = om2.size
     A = np.zeros((2 * m, 2 * m))
     A[:m, m:] = np.eye(m)
     A[m:, :m] = -np.diag(om2)
@@ -73,11 +90,63 @@ def complex_modes(track: Track, f_max_hz: float) -> _ComplexModes:
     else:  # pragma: no cover - pairing failed: keep everything
         keep = np.ones(2 * m, bool)
         weight = np.ones(2 * m)
-    lam = lam[keep]
     Lin = (Vinv[keep][:, m:] @ phi.T).T          # (n_dof, k)
-    Rw = phi @ V[:m, keep]
-    Rv = phi @ V[m:, keep]
+    return (lam[keep], weight, Lin, phi @ V[:m, keep], phi @ V[m:, keep],
+            Vinv[keep])
 
+
+#: How :func:`complex_modes` solves the damped problem of all modes.
+EIGEN_METHODS = ("dense", "refined")
+
+
+@functools.lru_cache(maxsize=8)
+def complex_modes(track: Track, f_max_hz: float,
+                  method: str = "dense") -> _ComplexModes:
+    """Complex modes of the track reduced to its undamped modes < f_max_hz.
+
+    Cached per (track, f_max_hz, method): every passage on the same track
+    reuses them.
+
+    Parameters
+    ----------
+    track : railcorr.params.Track
+    f_max_hz : float, Hz
+        Highest undamped mode kept (``inf``: all of them).
+    method : {"dense", "refined"}
+        ``"dense"`` (default): the reduced first-order problem by
+        ``scipy.linalg.eig`` and an inverse, O(m^3).  ``"refined"``
+        (all modes only, ``f_max_hz = inf``): the damped modes refined from
+        the undamped ones by Rayleigh quotient iteration on the banded FE
+        matrices (:func:`railcorr.passage.eigen.refined_modes`, about 5x
+        faster on the 50-bay model; the same modes to round-off), with the
+        dense problem as the fall-back when its checks fail or modes are
+        truncated.
+
+    Returns
+    -------
+    _ComplexModes
+    """
+    checks.choice("method", method, EIGEN_METHODS)
+    model = trk.build(track)
+    md = _modes(track, f_max_hz)
+    phi = md.shapes
+    m = phi.shape[1]
+    om2 = md.omega ** 2
+    found = None
+    if method == "refined":
+        damped = np.unique(model.C.tocoo().row)    # C's non-zero rows
+        Cd = model.C[damped][:, damped].toarray()
+        found = refined_modes(model, md,
+                              phi[damped].T @ (Cd @ phi[damped]))
+    if found is not None:
+        lam, X, real = found
+        weight = np.where(real, 1.0, 2.0)
+        Lin = X                      # scaled: X^T (2 lam M + C) X = 1
+        Rw, Rv = X, X * lam
+        Vinv = None                  # start() works in the FE DOFs
+    else:
+        lam, weight, Lin, Rw, Rv, Vinv = _dense(
+            om2, phi.T @ (model.C @ phi), phi)
     # residual static flexibility at the contact point, over one bay
     s = track.sleeper.spacing
     xc = model.centre_sleeper_x
@@ -100,11 +169,14 @@ def complex_modes(track: Track, f_max_hz: float) -> _ComplexModes:
                          Lin=np.ascontiguousarray(Lin),
                          Rw=np.ascontiguousarray(Rw),
                          Rv=np.ascontiguousarray(Rv),
-                         Vinv=np.ascontiguousarray(Vinv[keep]),
+                         Vinv=(None if Vinv is None
+                               else np.ascontiguousarray(Vinv)),
                          Rw_weighted=np.ascontiguousarray(Rw * weight),
                          Rv_weighted=np.ascontiguousarray(Rv * weight),
                          g_res_x=xr - xc, g_res=np.ascontiguousarray(g_res),
-                         spacing=s, n_modes=m)
+                         spacing=s, n_modes=m,
+                         method="refined" if found is not None else "dense",
+                         shapes=phi)
 
 
 def _element_tables(dofs, cm, dt):

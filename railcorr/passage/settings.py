@@ -10,7 +10,7 @@ that keeps the wear spectrum of Fig. 4(a) accurate at any speed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -87,6 +87,13 @@ class Numerics:
         Floor of ``(1/R - r'') R``, where a trough is sharper than the wheel.
     wear_dx : float, m
         Spacing of the wear grid (the paper's 0.5 mm).
+    eigen_method : {"dense", "refined"}
+        How the fast solver finds the complex modes of the track
+        (:func:`railcorr.passage.complex_modes`): ``"dense"`` (default) the
+        reduced first-order problem by ``scipy.linalg.eig``; ``"refined"``
+        the damped modes refined from the undamped ones on the banded FE
+        matrices (all modes only; about 5x faster set-up for a new 50-bay
+        track, the same modes to round-off: docs/model.md Sect. 9).
     """
 
     dt: float = 1e-5
@@ -105,6 +112,9 @@ class Numerics:
     averaging_window: float = wr.AVERAGING_WINDOW
     curvature_floor: float = 0.05
     wear_dx: float = 0.5e-3
+    # added after the first caches: at its default left out of records
+    eigen_method: str = field(default="dense",
+                              metadata={"omit_default": True})
 
     def __post_init__(self):
         def put(name, value):
@@ -131,6 +141,8 @@ class Numerics:
                      "contact_shift", "roughness_curvature",
                      "curvature_in_stiffness", "contact_speed"):
             put(name, checks.flag(f"Numerics.{name}", getattr(self, name)))
+        checks.choice("Numerics.eigen_method", self.eigen_method,
+                      ("dense", "refined"))
         if not isinstance(self.wear_offset, str):
             put("wear_offset", checks.number(
                 "Numerics.wear_offset ('carter', 'none' or a fraction of a)",
