@@ -421,16 +421,54 @@ def _open_executor(executor, tracks, numerics, n_jobs=None):
     """
     if executor == "process":
         # a forked worker inherits the parent's cached track modes
-        for trk_ in tracks:
-            psg.complex_modes(trk_, numerics.f_max_hz
-                              if numerics.f_max_hz is not None else np.inf)
+        _track_modes(tracks, numerics)
         n = os.cpu_count() or 1
         pool = cf.ProcessPoolExecutor(
             max_workers=n if n_jobs is None else min(n_jobs, n))
         return pool, pool
     if executor in (None, "serial"):
         return _Serial(), None
-    return executor, None
+    return _Shipping(executor, tracks, numerics), None
+
+
+def _track_modes(tracks, numerics):
+    """The complex modes of ``tracks`` built here: ((key, modes), ...)."""
+    f_max = numerics.f_max_hz if numerics.f_max_hz is not None else np.inf
+    keys = [(t, f_max, numerics.eigen_method) for t in tracks]
+    return [(key, psg.complex_modes(*key)) for key in keys]
+
+
+class _Shipping:
+    """A caller's executor, with the parent's track modes sent to its workers.
+
+    A worker that recomputes the modes (its own process, not forked from
+    this one) can get them different in the last bits: a dask worker runs
+    its BLAS on one thread (``distributed.nanny.pre-spawn-environ``), and
+    ``scipy.linalg.eig`` rounds differently then, which moved a growth
+    spectrum by 6e-10 dB.  So every job carries the modes computed here
+    (a dask client scatters them to every worker once) and the worker uses
+    them as they are (:func:`railcorr.passage.modes.install`).
+    """
+
+    def __init__(self, executor, tracks, numerics):
+        self.executor = executor
+        self.payload = _track_modes(tracks, numerics)
+        client = getattr(executor, "_client", None)   # distributed's executor
+        if self.payload and callable(getattr(client, "scatter", None)):
+            self.payload = client.scatter(self.payload, broadcast=True)
+
+    def submit(self, fn, *args, **kwargs):
+        return self.executor.submit(_with_modes, self.payload, fn, *args,
+                                    **kwargs)
+
+
+def _with_modes(payload, fn, *args, **kwargs):
+    """Install the shipped track modes, then run ``fn`` (in a worker)."""
+    from railcorr.passage import modes
+
+    for key, cm in payload:
+        modes.install(key, cm)
+    return fn(*args, **kwargs)
 
 
 class _Pool:

@@ -99,13 +99,24 @@ def _dense(om2, Cm, phi):
 EIGEN_METHODS = ("dense", "refined")
 
 
-@functools.lru_cache(maxsize=8)
+#: Complex modes shipped to this process by :func:`install` (a worker of
+#: an executor that does not inherit the parent's caches), by
+#: (track, f_max_hz, method).
+_SHIPPED: dict = {}
+
+
+def install(key, cm: _ComplexModes) -> None:
+    """Use ``cm`` as the complex modes of ``key = (track, f_max_hz, method)``
+    in this process (growth ships the parent's modes to its workers)."""
+    _SHIPPED[key] = cm
+
+
 def complex_modes(track: Track, f_max_hz: float,
                   method: str = "dense") -> _ComplexModes:
     """Complex modes of the track reduced to its undamped modes < f_max_hz.
 
     Cached per (track, f_max_hz, method): every passage on the same track
-    reuses them.
+    reuses them; modes shipped by :func:`install` are used as they are.
 
     Parameters
     ----------
@@ -127,6 +138,14 @@ def complex_modes(track: Track, f_max_hz: float,
     _ComplexModes
     """
     checks.choice("method", method, EIGEN_METHODS)
+    shipped = _SHIPPED.get((track, f_max_hz, method))
+    return shipped if shipped is not None else _complex_modes(
+        track, f_max_hz, method)
+
+
+@functools.lru_cache(maxsize=8)
+def _complex_modes(track, f_max_hz, method):
+    """:func:`complex_modes`, computed here and cached."""
     model = trk.build(track)
     md = _modes(track, f_max_hz)
     phi = md.shapes

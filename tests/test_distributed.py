@@ -1,0 +1,62 @@
+"""growth and sweep on a dask.distributed cluster give the serial result,
+bit for bit (the track modes travel with the jobs: railcorr.growth)."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from railcorr import growth, params, passage, sweep
+
+distributed = pytest.importorskip("distributed")
+
+TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
+KW = dict(n_realisations=2, numerics=passage.Numerics(evaluated_bays=4),
+          progress=False)
+
+
+@pytest.fixture(scope="module")
+def client():
+    # two worker processes, one thread each: as a new user would start it;
+    # the workers' BLAS runs on one thread (the nanny's default), the
+    # parent's on all cores
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1,
+                                  processes=True, dashboard_address=None
+                                  ) as cluster, \
+            distributed.Client(cluster) as c:
+        yield c
+
+
+def test_grow_on_a_local_cluster_is_the_serial_run(client):
+    serial = growth.grow(TRACK, params.PASSENGER_TRAFFIC, executor="serial",
+                         **KW)
+    on_dask = growth.grow(TRACK, params.PASSENGER_TRAFFIC,
+                          executor=client.get_executor(), **KW)
+    assert np.array_equal(serial.spectra.to_numpy(),
+                          on_dask.spectra.to_numpy())
+    for a, b in zip(serial.wear, on_dask.wear):
+        assert np.array_equal(a[0].r, b[0].r)
+    # the workers use the modes shipped to them
+    shipped = client.run(_shipped_tracks)
+    assert all(v == [20] for v in shipped.values())
+
+
+def _shipped_tracks():
+    from railcorr.passage import modes
+
+    return sorted(key[0].n_bays for key in modes._SHIPPED)
+
+
+def test_sweep_on_a_local_cluster_is_the_serial_run(client):
+    stiff = dataclasses.replace(
+        TRACK, pad=dataclasses.replace(TRACK.pad,
+                                       stiffness=2 * TRACK.pad.stiffness))
+    variants = [sweep.Variant("pad stiffness", v, "MN/m", t,
+                              params.PASSENGER_TRAFFIC)
+                for v, t in ((TRACK.pad.stiffness / 1e6, TRACK),
+                             (stiff.pad.stiffness / 1e6, stiff))]
+    kw = {**KW, "n_realisations": 1}
+    serial = sweep.run(variants, executor="serial", **kw)
+    on_dask = sweep.run(variants, executor=client.get_executor(), **kw)
+    assert np.array_equal(serial["growth_db"].to_numpy(),
+                          on_dask["growth_db"].to_numpy())
