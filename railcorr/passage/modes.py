@@ -10,6 +10,7 @@ instantaneous flexibility of each element the wheel crosses
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from dataclasses import dataclass
 
@@ -43,6 +44,14 @@ class _ComplexModes:
     method: str = "dense"  # how the damped problem was solved
     shapes: np.ndarray = None  # (n_dof, m) the undamped modes (dense)
 
+    def __reduce__(self):
+        # shipped to workers (railcorr.growth): the weighted outputs are
+        # rebuilt there (an exact product) instead of travelling
+        state = {f.name: getattr(self, f.name)
+                 for f in dataclasses.fields(self)
+                 if f.name not in ("Rw_weighted", "Rv_weighted")}
+        return (_rebuild, (state,))
+
     def start(self, model, u0, v0):
         """The complex-mode state of the track state ``(u0, v0)``.
 
@@ -58,6 +67,14 @@ class _ComplexModes:
         mu0 = self.shapes.T @ (model.M @ u0)
         mv0 = self.shapes.T @ (model.M @ v0)
         return self.Vinv @ np.concatenate([mu0, mv0])
+
+
+def _rebuild(state):
+    """A :class:`_ComplexModes` from its pickled state."""
+    return _ComplexModes(
+        Rw_weighted=np.ascontiguousarray(state["Rw"] * state["weight"]),
+        Rv_weighted=np.ascontiguousarray(state["Rv"] * state["weight"]),
+        **state)
 
 
 @functools.lru_cache(maxsize=8)
