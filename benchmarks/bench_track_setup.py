@@ -107,7 +107,19 @@ def dask_line(n_workers=2):
 
 
 def _peak_gb():
-    """Peak resident set of this process, GB (Linux reports kB)."""
+    """Peak resident set of this process, GB.
+
+    Linux: ``VmHWM`` of /proc/self/status (reset when a process starts; a
+    forked worker's ``ru_maxrss`` would still show its parent's peak), else
+    ``resource.getrusage`` (kB on Linux).
+    """
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return float(line.split()[1]) / 1e6
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
 
 
