@@ -145,8 +145,10 @@ def complex_modes(track: Track, f_max_hz: float,
         ``scipy.linalg.eig`` and an inverse, O(m^3).  ``"refined"``
         (all modes only, ``f_max_hz = inf``): the damped modes refined from
         the undamped ones by Rayleigh quotient iteration on the banded FE
-        matrices (:func:`railcorr.passage.eigen.refined_modes`, about 5x
-        faster on the 50-bay model; the same modes to round-off), with the
+        matrices (:func:`railcorr.passage.eigen.refined_modes`; on the
+        50-bay model 12-15x faster than "dense", measured on a loaded
+        machine by benchmarks/bench_track_setup.py; the same modes to
+        round-off), with the
         dense problem as the fall-back when its checks fail or modes are
         truncated.
 

@@ -92,8 +92,9 @@ class Numerics:
         (:func:`railcorr.passage.complex_modes`): ``"dense"`` (default) the
         reduced first-order problem by ``scipy.linalg.eig``; ``"refined"``
         the damped modes refined from the undamped ones on the banded FE
-        matrices (all modes only; about 5x faster set-up for a new 50-bay
-        track, the same modes to round-off: docs/model.md Sect. 9).
+        matrices (all modes only; the complex modes of a new 50-bay track
+        12-15x faster, the same modes to round-off: docs/model.md
+        Sect. 9.1).
     """
 
     dt: float = 1e-5
