@@ -112,6 +112,14 @@ class Numerics:
         wear (the spreading integrates what the 0.2 ms mean approximates;
         ``wear_offset`` then plays no part: the spreading carries its own
         centroid).
+    eigen_method : {"dense", "refined"}
+        How the fast solver finds the complex modes of the track
+        (:func:`railcorr.passage.complex_modes`): ``"dense"`` (default) the
+        reduced first-order problem by ``scipy.linalg.eig``; ``"refined"``
+        the damped modes refined from the undamped ones on the banded FE
+        matrices (all modes only; the complex modes of a new 50-bay track
+        12-15x faster, the same modes to round-off: docs/model.md
+        Sect. 9.1).
     """
 
     dt: float = 1e-5
@@ -139,6 +147,8 @@ class Numerics:
                                metadata={"omit_default": True})
     wear_spreading: str = field(default="centre",
                                 metadata={"omit_default": True})
+    eigen_method: str = field(default="dense",
+                              metadata={"omit_default": True})
 
     def __post_init__(self):
         def put(name, value):
@@ -172,6 +182,8 @@ class Numerics:
                       ("full", "linear"))
         checks.choice("Numerics.wear_spreading", self.wear_spreading,
                       wr.SPREADINGS)
+        checks.choice("Numerics.eigen_method", self.eigen_method,
+                      ("dense", "refined"))
         if not isinstance(self.wear_offset, str):
             put("wear_offset", checks.number(
                 "Numerics.wear_offset ('carter', 'none' or a fraction of a)",
