@@ -42,6 +42,7 @@ import pandas as pd
 from railcorr import checks
 from railcorr import passage as psg
 from railcorr import roughness as rough
+from railcorr import traffic as trf
 from railcorr import wear as wr
 from railcorr.cache import (RESULTS_DIR, cached_table, parameter_hash,
                             plain, read_table, write_pair)
@@ -51,7 +52,7 @@ from railcorr.validity import (DIAGNOSTIC_KEYS, VALIDITY, RailcorrWarning,
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
            "cached_table", "cached_grow", "read_cached_grow",
-           "read_cached_steps", "energy_mean", "step_table", "SCHEMES",
+           "read_cached_steps", "read_cached_draws", "run_record", "energy_mean", "step_table", "SCHEMES",
            "MAX_STEP_DB", "MAX_YEARS", "RESULTS_DIR", "check_schedule",
            "check_run", "realisation_jobs", "run_jobs", "growth_versus_scale",
            "wear_coefficient_for_growth"]
@@ -99,6 +100,11 @@ class GrowthResult:
         One row per step (:func:`step_table`): time, passages, whether it
         is a reported step, the largest change of the mean spectrum in dB
         and the largest diagnostic counts over the realisations.
+    draws : pandas.DataFrame
+        The passages every step simulated (the same for all realisations,
+        :func:`railcorr.traffic.draws`): index (``step``, ``class``,
+        ``passage``), columns speed (km/h), axle load (N), traction per
+        wheel (N), wheel radius (m) and weight (1/K).
     """
 
     spectra: pd.DataFrame
@@ -112,6 +118,7 @@ class GrowthResult:
     record: dict = field(default_factory=dict)
     validity: dict = field(default_factory=dict)
     steps: pd.DataFrame | None = None
+    draws: pd.DataFrame | None = None
 
     def reported(self) -> pd.DataFrame:
         """The mean spectra at the reported steps, columns = years."""
@@ -226,24 +233,37 @@ class _Setup:
 
 
 def _class_depth(args):
-    """One traffic class's depth over a step and its diagnostics (worker).
+    """One simulated passage's share of its class's depth (worker).
 
-    ``passages_per_year * per_step * wear_depth`` of one driven passage over
-    the current rail ``r``, on the worn window (``m`` samples).
+    ``passages_per_year * per_step * weight * wear_depth`` of one driven
+    passage over the current rail ``r``, on the worn window (``m``
+    samples); ``draw`` is the passage's plain values
+    (:data:`railcorr.traffic.DRAW_COLUMNS` and the weight 1/K, from
+    :func:`railcorr.traffic.draws`), so that the K passages of a class sum
+    to its passages in the step times their mean wear.
     """
-    track, t, x, r, per_step, wide, contact, wear, m = args
-    res = psg.simulate(track, t.wheelset, rough.Profile(x=x, r=r),
-                       speed_kmh=t.speed_kmh, contact=contact, wear=wear,
+    track, t, x, r, per_step, wide, contact, wear, m, draw = args
+    speed_kmh, load, traction, radius, weight = draw
+    wheelset = trf.passage_wheelset(t.wheelset, load, traction, radius)
+    res = psg.simulate(track, wheelset, rough.Profile(x=x, r=r),
+                       speed_kmh=speed_kmh, contact=contact, wear=wear,
                        numerics=wide, validity=None)   # the step checks
     diag = {k: int(v) for k, v in res.diagnostics.items()
             if k.endswith(("_steps", "_table", "_reversals"))}
     diag["passage_steps"] = int(res.diagnostics["steps"])
     diag["passage_s"] = float(res.diagnostics["total_s"])   # wall time
-    return t.passages_per_year * per_step * res.wear_depth[:m], diag
+    return t.passages_per_year * per_step * weight * res.wear_depth[:m], diag
+
+
+def _passage_jobs(track, traffic, table, s, per_step, contact, wear):
+    """One realisation's worker jobs of a step: one per drawn passage."""
+    return [(track, traffic[c], s.x, s.r.copy(), per_step, s.wide, contact,
+             wear, s.m, tuple(float(v) for v in row))
+            for (c, _), row in zip(table.index, table.to_numpy())]
 
 
 def _sum_classes(parts, m):
-    """The step's depth (classes summed in traffic order) and diagnostics."""
+    """The step's depth (passages summed in traffic order) and diagnostics."""
     depth = np.zeros(m)
     step_diag = {}
     for d, diag in parts:
@@ -270,14 +290,15 @@ def _one_realisation(args):
     step-synchronously.
     """
     (track, traffic, spectrum, seed, n_steps, years, numerics, contact,
-     wear, n_per_band, lam_min, lam_max) = args
+     wear, n_per_band, lam_min, lam_max, run_seed) = args
     s = _Setup(track, spectrum, seed, numerics, n_per_band)
     levels = [s.levels(lam_min, lam_max)]
     profiles, wears, diags = [s.window()], [], []
     per_step = years / n_steps
-    for _ in range(n_steps):
-        parts = [_class_depth((track, t, s.x, s.r.copy(), per_step, s.wide,
-                               contact, wear, s.m)) for t in traffic]
+    for k in range(n_steps):
+        table = trf.draws(traffic, run_seed, k + 1)
+        parts = [_class_depth(job) for job in _passage_jobs(
+            track, traffic, table, s, per_step, contact, wear)]
         depth, step_diag = _sum_classes(parts, s.m)
         depth = _resist(depth, s, wear)
         s.r[s.j0:s.j0 + s.m] -= depth * s.fade
@@ -331,7 +352,13 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
     track : railcorr.params.Track
     traffic : Traffic or sequence of Traffic
         Wheelset, speed and driven passages per year of each traffic class
-        (mixed traffic: every class passes in every step).
+        (mixed traffic: every class passes in every step).  A class with
+        a :class:`railcorr.params.TrafficScatter` simulates K passages per
+        realisation in every Euler update, drawn anew in each update
+        (:func:`railcorr.traffic.draws`, seeded from ``seed``, the update
+        and the class; the same for every realisation), and takes off its
+        passages in the update times their mean wear; the trial halvings
+        of an adaptive update reuse its passages.
     initial : pandas.Series, optional
         Initial spectrum; default :func:`railcorr.roughness.initial_spectrum`.
     n_realisations : int
@@ -459,7 +486,7 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
     profiles = [[s.window()] for s in setups]
     wears = [[] for _ in setups]
     diags = [[] for _ in setups]
-    times, reported, changes = [0.0], [True], [0.0]
+    times, reported, changes, drawn = [0.0], [True], [0.0], []
     synth_input = spectrum.copy()
     report = np.linspace(0.0, years, n_steps + 1)
     verdict = {"valid": True, "left_at_years": None, "left_at_step": None,
@@ -480,10 +507,13 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                             seed=np.random.SeedSequence([seed + i, k]),
                             n_per_band=n_per_band).r, dtype=float)
                 per_step = 1.0 if adaptive else years / n_steps
-                jobs = [(track, tr, s.x, s.r.copy(), per_step, s.wide,
-                         contact, wear, s.m) for s in setups for tr in traffic]
+                # the passages of this Euler update, shared by the
+                # realisations (new draws in every update)
+                table = trf.draws(traffic, seed, k + 1)
+                jobs = [job for s in setups for job in _passage_jobs(
+                    track, traffic, table, s, per_step, contact, wear)]
                 parts = pool.map(_class_depth, jobs)
-                nc = len(traffic)
+                nc = len(table)
                 sums = [_sum_classes(parts[i * nc:(i + 1) * nc], s.m)
                         for i, s in enumerate(setups)]
                 broken = step_verdict([d for _, d in sums], validity)
@@ -545,6 +575,7 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                 t = (float(target) if not adaptive
                      or abs(target - (t + dt)) < 1e-9 * years else t + dt)
                 k += 1
+                drawn.append(table)
                 times.append(float(t))
                 reported.append(bool(np.any(np.isclose(t, report[1:],
                                                        rtol=0, atol=1e-9 * years))))
@@ -560,8 +591,20 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
             if k > 0:
                 profiles[i].append(s.window())
     per_real = [pd.concat(lv, axis=1, keys=range(len(lv))) for lv in levels]
-    return _assemble(per_real, profiles, wears, diags, times, reported,
-                     changes, traffic, verdict, record, validity)
+    res = _assemble(per_real, profiles, wears, diags, times, reported,
+                    changes, traffic, verdict, record, validity)
+    res.draws = draw_table(drawn)
+    return res
+
+
+def draw_table(drawn) -> pd.DataFrame:
+    """The draws of the steps 1, 2, ... as one table, index (step, class,
+    passage)."""
+    if not drawn:
+        cols = list(trf.DRAW_COLUMNS) + ["weight"]
+        return pd.DataFrame(columns=cols, index=pd.MultiIndex.from_tuples(
+            [], names=["step", "class", "passage"]), dtype=float)
+    return pd.concat(drawn, keys=range(1, len(drawn) + 1), names=["step"])
 
 
 class _Stop(Exception):
@@ -573,8 +616,8 @@ def realisation_jobs(track, traffic, spectrum, n_realisations, n_steps,
                      lambda_min_m, lambda_max_m):
     """One job per realisation (seed ``seed + i``) for the executor."""
     return [(track, traffic, spectrum, seed + i, int(n_steps), float(years),
-             numerics, contact, wear, n_per_band, lambda_min_m, lambda_max_m)
-            for i in range(int(n_realisations))]
+             numerics, contact, wear, n_per_band, lambda_min_m, lambda_max_m,
+             seed) for i in range(int(n_realisations))]
 
 
 def run_jobs(jobs, executor="process", progress=True, tracks=(),
@@ -702,6 +745,29 @@ def parameter_record(track, traffic, spectrum, n_realisations, n_steps,
     return rec
 
 
+def run_record(track: Track, traffic, **kwargs) -> tuple[dict, dict]:
+    """The parameter record of ``grow(track, traffic, **kwargs)``.
+
+    Returns the record and the bound arguments (``grow``'s defaults
+    applied).
+    """
+    # the run's inputs as grow() will see them (its own defaults)
+    a = inspect.signature(grow).bind(track, traffic, **kwargs)
+    a.apply_defaults()
+    a = a.arguments
+    traffic = check_schedule(traffic, a["n_realisations"], a["n_steps"],
+                             a["years"])
+    record = parameter_record(
+        track, traffic,
+        rough.initial_spectrum() if a["initial"] is None else a["initial"],
+        a["n_realisations"], a["n_steps"], a["years"], a["seed"],
+        a["numerics"], a["contact"], a["wear"], a["n_per_band"],
+        a["lambda_min_m"], a["lambda_max_m"], scheme=a["scheme"],
+        adaptive=a["adaptive"], max_step_db=a["max_step_db"],
+        validity=a["validity"])
+    return record, a
+
+
 def cached_grow(name: str, track: Track, traffic, directory=None,
                 **kwargs) -> tuple[pd.DataFrame, pd.DataFrame, dict, bool]:
     """:func:`grow`, its spectra cached under ``data/results/``.
@@ -712,7 +778,9 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     pair ``name.steps.csv`` / ``name.steps.json``, the run's
     :func:`step_table` (time of every step, passages, change, diagnostics;
     read with :func:`read_cached_steps`) under the same record, written
-    first.  A cache is used only when the hash of the requested parameters
+    first; with traffic scatter also ``name.draws.csv`` / ``.json``, every
+    simulated passage's speed, load, traction and radius
+    (:func:`read_cached_draws`).  A cache is used only when the hash of the requested parameters
     equals the stored one and the CSV is the one the sidecar describes;
     otherwise the run is recomputed and the pairs rewritten
     (:func:`railcorr.cache.cached_table`).  A run that left the range of
@@ -726,26 +794,19 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     reused : bool
         True when the cache was valid.
     """
-    # the run's inputs as grow() will see them (its own defaults)
-    a = inspect.signature(grow).bind(track, traffic, **kwargs)
-    a.apply_defaults()
-    a = a.arguments
-    traffic = check_schedule(traffic, a["n_realisations"], a["n_steps"], a["years"])
-    record = parameter_record(
-        track, traffic,
-        rough.initial_spectrum() if a["initial"] is None else a["initial"],
-        a["n_realisations"], a["n_steps"], a["years"], a["seed"],
-        a["numerics"], a["contact"], a["wear"], a["n_per_band"],
-        a["lambda_min_m"], a["lambda_max_m"], scheme=a["scheme"],
-        adaptive=a["adaptive"], max_step_db=a["max_step_db"],
-        validity=a["validity"])
+    record, a = run_record(track, traffic, **kwargs)
+    traffic = check_schedule(traffic, a["n_realisations"], a["n_steps"],
+                             a["years"])
 
     def compute():
         res = grow(track, traffic, **kwargs)
         check_levels(res.spectra.to_numpy(), a["validity"], name)
-        # the step table first: the spectra's sidecar, written last,
-        # completes the cache
+        # the step table (and the traffic draws) first: the spectra's
+        # sidecar, written last, completes the cache
         write_pair(f"{name}.steps", record, res.steps, directory)
+        if any(t.scatter is not None for t in traffic):
+            write_pair(f"{name}.draws", record,
+                       res.draws.reset_index(), directory)
         table = pd.concat([res.spectra.add_prefix("mean_step_"),
                            res.spread.add_prefix("spread_step_")], axis=1)
         table.index.name = "wavelength_m"
@@ -754,6 +815,25 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     table, meta, reused = cached_table(name, record, compute, directory)
     mean, spread = _split(table)
     return mean, spread, meta, reused
+
+
+def read_cached_draws(name: str, directory=None) -> pd.DataFrame | None:
+    """The traffic draws of a cached growth run with scatter.
+
+    Each simulated passage's speed (km/h), axle load (N), traction per
+    wheel (N), wheel radius (m) and weight, index (``step``, ``class``,
+    ``passage``) as :attr:`GrowthResult.draws`; ``None`` for a run
+    without scatter or when absent.
+
+    Raises
+    ------
+    railcorr.cache.CacheError
+        When the table does not prove its contents.
+    """
+    got = read_table(f"{name}.draws", directory)
+    if got is None:
+        return None
+    return got[0].set_index(["step", "class", "passage"])
 
 
 def read_cached_steps(name: str, directory=None) -> pd.DataFrame | None:

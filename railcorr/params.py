@@ -30,11 +30,12 @@ from railcorr import checks
 
 __all__ = [
     "Rail", "Pad", "Sleeper", "Ballast", "Track", "Wheelset", "Contact",
-    "Wear", "Traffic",
+    "Wear", "TrafficScatter", "Traffic",
     "UIC54", "UIC60", "SILENT_TRACK_PAD", "SILENT_TRACK_SLEEPER",
     "SILENT_TRACK_BALLAST", "SILENT_TRACK", "ICM3_PASSENGER",
     "LOCO1700_FREIGHT", "CONTACT", "WEAR", "PASSENGER_TRAFFIC",
-    "FREIGHT_TRAFFIC", "kmh", "to_kmh", "table",
+    "FREIGHT_TRAFFIC", "PASSENGER_SCATTER", "SITE_PASSENGER_TRAFFIC",
+    "kmh", "to_kmh", "table",
 ]
 
 INF = math.inf
@@ -375,8 +376,85 @@ class Wear(_Validated):
 
 
 @dataclass(frozen=True)
+class TrafficScatter(_Validated):
+    """Scatter of a traffic class's passages: speed, load, traction, radius.
+
+    Real traffic is not one wheelset at exactly one speed: at the site the
+    driven passenger wheelsets belong to DDM and ICM trains, run at speeds
+    about the line speed, carry more or fewer passengers, pull harder or
+    less hard and have worn treads.  With a scatter, each growth step
+    simulates ``passages_per_step`` (K) passages per realisation, each with
+    its own draw, and takes off the class's passages in the step times the
+    mean of the K passages' wear (docs/model.md section 6, "Traffic
+    scatter").  The draws (:func:`railcorr.traffic.draws`) are, per passage:
+
+    * speed: normal about the class's speed with standard deviation
+      ``speed_sigma_kmh``, not truncated (a driver's speed about the
+      timetable speed is the sum of many small deviations; at the allowed
+      sigma <= 50 km/h a draw outside (0, 500] km/h is refused, not
+      clipped);
+    * axle load: uniform within +-``load_spread`` of the wheelset's (between
+      an empty and a full train, with no measured distribution: the widest
+      distribution of a bounded range);
+    * traction: uniform within +-``traction_spread`` of the wheelset's (the
+      driving force varies with notch, gradient and timetable; bounded, no
+      measured distribution);
+    * wheel radius: uniform between ``wheel_radius_min_m`` and
+      ``wheel_radius_max_m`` (tread wear takes a wheel from new to its
+      turning limit at a roughly constant rate, so the wheels in service are
+      spread evenly over that range).
+
+    Attributes
+    ----------
+    passages_per_step : int
+        K >= 1, passages simulated per realisation in each step.
+    speed_sigma_kmh : float, km/h
+    load_spread, traction_spread : float
+        Half-widths relative to the wheelset's axle load and traction.
+    wheel_radius_min_m, wheel_radius_max_m : float, m
+        In (0, 1) m, min <= max (equal: no radius scatter).
+    """
+
+    passages_per_step: int = _p(4, "-", "passages simulated per realisation "
+                                "and step (K)", lo=1, lo_incl=True, hi=1000)
+    speed_sigma_kmh: float = _p(5.0, "km/h", "standard deviation of the speed "
+                                "about the class's speed (normal, not "
+                                "truncated)", lo_incl=True, hi=50.0)
+    load_spread: float = _p(0.10, "-", "half-width of the uniform axle-load "
+                            "spread, relative", lo_incl=True, hi=0.5)
+    traction_spread: float = _p(0.30, "-", "half-width of the uniform "
+                                "traction spread, relative", lo_incl=True,
+                                hi=1.0)
+    wheel_radius_min_m: float = _p(0.44, "m", "smallest wheel radius (worn "
+                                   "tread; uniform draw)", hi=1.0,
+                                   hi_incl=False)
+    wheel_radius_max_m: float = _p(0.475, "m", "largest wheel radius (new "
+                                   "tread; uniform draw)", hi=1.0,
+                                   hi_incl=False)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.wheel_radius_min_m > self.wheel_radius_max_m:
+            raise ValueError(
+                "TrafficScatter.wheel_radius_min_m = "
+                f"{self.wheel_radius_min_m!r} m must not exceed "
+                f"wheel_radius_max_m = {self.wheel_radius_max_m!r} m "
+                "(an inverted range)")
+
+    @property
+    def speed_sigma(self) -> float:
+        """Standard deviation of the speed, m/s."""
+        return kmh(self.speed_sigma_kmh)
+
+
+@dataclass(frozen=True)
 class Traffic(_Validated):
-    """One class of traffic: a driven wheelset, its speed and its frequency."""
+    """One class of traffic: a driven wheelset, its speed and its frequency.
+
+    ``scatter`` (default None: every passage is the wheelset at ``speed``,
+    one passage per step) draws each simulated passage's speed, load,
+    traction and wheel radius (:class:`TrafficScatter`).
+    """
 
     wheelset: Wheelset = field(default_factory=Wheelset)
     speed: float = _p(kmh(130.0), "m/s", "running speed", hi=kmh(500.0))
@@ -384,11 +462,23 @@ class Traffic(_Validated):
                                   "driven wheelset passages per year",
                                   lo_incl=True, hi=1e9)
     name: str = "traffic"
+    scatter: TrafficScatter | None = field(default=None, metadata={
+        "unit": "", "omit_default": True,
+        "doc": "scatter of the passages (None: none, one passage a step)"})
 
     def __post_init__(self) -> None:
         super().__post_init__()
         checks.instance("Traffic.wheelset", self.wheelset, Wheelset,
                         "Wheelset")
+        if self.scatter is not None:
+            checks.instance("Traffic.scatter", self.scatter, TrafficScatter,
+                            "TrafficScatter (or None)")
+
+    @property
+    def passages_per_step(self) -> int:
+        """Passages simulated per realisation and step (K; 1 without
+        scatter)."""
+        return 1 if self.scatter is None else self.scatter.passages_per_step
 
     @property
     def speed_kmh(self) -> float:
@@ -466,6 +556,17 @@ WEAR = Wear()
 #: wheelset passages at 130 km/h.
 PASSENGER_TRAFFIC = Traffic(wheelset=ICM3_PASSENGER, speed=kmh(130.0),
                             passages_per_year=200_000, name="passenger")
+
+#: The scatter of the site's driven passenger wheelsets (DDM and ICM
+#: trains): K = 4 passages a step (notebook 04, section 3b, shows the
+#: convergence in K), speed sigma 5 km/h about 130 km/h, axle load +-10 %,
+#: traction +-30 %, wheel radius 0.44-0.475 m (tread wear from the new
+#: 0.95 m wheel).
+PASSENGER_SCATTER = TrafficScatter()
+
+#: :data:`PASSENGER_TRAFFIC` with :data:`PASSENGER_SCATTER`.
+SITE_PASSENGER_TRAFFIC = dataclasses.replace(
+    PASSENGER_TRAFFIC, scatter=PASSENGER_SCATTER, name="passenger, scatter")
 
 #: One year of freight traffic: 30,000 driven locomotive wheelset passages
 #: at 80 km/h.
