@@ -9,27 +9,37 @@ roughness was measured in 1996-2000, years :data:`FIELD_FIRST_YEAR` to
 :data:`RUNS` names the cached runs of notebook 04 and
 ``python -m railcorr reproduce``: the site's 22 years with adaptive steps
 (the default bound, :data:`railcorr.growth.MAX_STEP_DB`), the same with
-half the bound (the step-convergence study) and both schemes at reduced
-fidelity.  Each stops where it leaves the range of validity
+half the bound (the step-convergence study), both schemes at reduced
+fidelity, and the 22 years with traffic scatter (:data:`SCATTER_TRAFFIC`;
+:func:`scatter_convergence` is its study in K).  Each stops where it leaves the range of validity
 (:mod:`railcorr.validity`).  :func:`site_table` compares a run with the
 site, :func:`convergence` two runs with different bounds.
 """
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 
-from railcorr import growth, params, passage, paper_targets
+from railcorr import cache, checks, growth, params, passage, paper_targets
 from railcorr import roughness as rough
 
-__all__ = ["SITE_TRAFFIC", "SITE_YEARS", "FIELD_FIRST_YEAR",
-           "FIELD_LAST_YEAR", "RUNS", "SCHEME_KWARGS", "run_kwargs", "run",
-           "cached", "reported", "validity_shares",
-           "valid_years", "site_table", "convergence", "scheme_comparison"]
+__all__ = ["SITE_TRAFFIC", "SCATTER_TRAFFIC", "SCATTER_KS", "SITE_YEARS",
+           "FIELD_FIRST_YEAR", "FIELD_LAST_YEAR", "RUNS", "SCHEME_KWARGS",
+           "run_kwargs", "run", "cached", "reported", "validity_shares",
+           "with_passages_per_step", "scatter_cases", "scatter_record",
+           "scatter_convergence", "cached_scatter_convergence",
+           "scatter_comparison", "valid_years", "site_table", "convergence", "scheme_comparison"]
 
 #: Mixed traffic of the site: every class passes in every step.
 SITE_TRAFFIC = (params.PASSENGER_TRAFFIC, params.FREIGHT_TRAFFIC)
+#: The same with the passenger scatter (:data:`railcorr.params.PASSENGER_SCATTER`:
+#: K passages a step with drawn speed, load, traction and wheel radius);
+#: the freight class is left without scatter (the paper gives nothing on
+#: the spread of the freight traffic).
+SCATTER_TRAFFIC = (params.SITE_PASSENGER_TRAFFIC, params.FREIGHT_TRAFFIC)
 #: Years from the rebuild (1978) to the last measurement (2000), Sect. 3.
 SITE_YEARS = 22
 #: The measurements of 1996-2000 are years 18-22 of the traffic.
@@ -57,8 +67,9 @@ SCHEME_KWARGS = dict(n_realisations=2, numerics=passage.Numerics(
     evaluated_bays=6), n_steps=6, years=6.0, adaptive=True, seed=0)
 
 #: name -> the arguments of :func:`railcorr.growth.grow` (traffic
-#: :data:`SITE_TRAFFIC`); quick mode takes :func:`run_kwargs` ``(True)``
-#: for the fidelity and span and keeps the rest.
+#: :data:`SITE_TRAFFIC` unless the entry names its ``traffic``); quick
+#: mode takes :func:`run_kwargs` ``(True)`` for the fidelity and span and
+#: keeps the rest.
 RUNS = {
     "04_site_22yr": run_kwargs(),
     "04_site_22yr_half_step": {**run_kwargs(),
@@ -66,6 +77,112 @@ RUNS = {
     "04_schemes_profiles": dict(SCHEME_KWARGS),
     "04_schemes_resynthesis": {**SCHEME_KWARGS, "scheme": "resynthesis"},
 }
+
+
+#: Passenger passages per step of the convergence study in K (notebook
+#: 04, section 3b); passage ``j`` is the same in every K (nested draws).
+SCATTER_KS = (1, 2, 4, 8, 16)
+
+
+def with_passages_per_step(traffic, k: int):
+    """The traffic with every scatter's K set to ``k``."""
+    return [t if t.scatter is None else dataclasses.replace(
+        t, scatter=dataclasses.replace(t.scatter, passages_per_step=k))
+        for t in traffic]
+
+
+def scatter_cases(ks=SCATTER_KS, quick: bool = False):
+    """The runs of :func:`scatter_convergence`: label -> traffic, and the
+    common arguments of :func:`railcorr.growth.grow`."""
+    ks = [checks.whole("ks[]", k, 1, 1000) for k in ks]
+    fid = run_kwargs(quick)
+    kw = dict(n_realisations=fid["n_realisations"],
+              numerics=fid["numerics"], seed=fid["seed"], n_steps=1,
+              years=1.0)
+    cases = {"no scatter": list(SITE_TRAFFIC)}
+    cases.update({f"K = {k}": with_passages_per_step(SCATTER_TRAFFIC, k)
+                  for k in ks})
+    return cases, kw
+
+
+def scatter_record(ks=SCATTER_KS, quick: bool = False) -> dict:
+    """The parameter record of :func:`scatter_convergence` (every run's)."""
+    cases, kw = scatter_cases(ks, quick)
+    return {"study": "one year's growth against K",
+            "runs": {label: growth.run_record(params.SILENT_TRACK, tr,
+                                              **kw)[0]
+                     for label, tr in cases.items()}}
+
+
+def scatter_convergence(ks=SCATTER_KS, quick: bool = False, directory=None,
+                        executor="process", progress: bool = False
+                        ) -> pd.DataFrame:
+    """One year's growth per band with K passenger passages a step.
+
+    One Euler step of a year of :data:`SCATTER_TRAFFIC` from the initial
+    spectrum (the paper's first approach), for each K in ``ks``, and of
+    :data:`SITE_TRAFFIC` (no scatter), at the fidelity of
+    :func:`run_kwargs` (full: 7 realisations x 20 bays; quick: 2 x 6), the
+    same seeds and so the same initial profiles.  Cached as one table
+    under ``04_scatter_convergence`` (``_quick`` in quick mode) with the
+    records of all the runs.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: band centre (m); columns ``no scatter`` and ``K = k``;
+        growth in dB.
+    """
+    cases, kw = scatter_cases(ks, quick)
+    record = scatter_record(ks, quick)
+
+    def compute():
+        out = {}
+        for label, tr in cases.items():
+            g = growth.grow(params.SILENT_TRACK, tr, executor=executor,
+                            progress=progress, keep_profiles=False, **kw)
+            out[label] = g.spectra[1] - g.spectra[0]
+        tab = pd.DataFrame(out)
+        tab.index.name = "wavelength_m"
+        return tab
+
+    name = "04_scatter_convergence" + ("_quick" if quick else "")
+    tab, _, _ = cache.cached_table(name, record, compute, directory)
+    return tab
+
+
+def cached_scatter_convergence(directory=None) -> pd.DataFrame | None:
+    """The committed full-fidelity :func:`scatter_convergence` table, or
+    None when absent (a quick notebook shows it beside its live case)."""
+    got = cache.read_table("04_scatter_convergence", directory)
+    return None if got is None else got[0]
+
+
+def scatter_comparison(mean_a, steps_a, mean_b, steps_b,
+                       labels=("no scatter", "scatter")) -> pd.DataFrame:
+    """Two runs' levels and mean growth per year at their common year.
+
+    Read at the last reported year both runs reached inside validity.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index: band (nominal mm); columns: each run's level (dB re 1 um)
+        and mean growth since year 0 (dB/year), and the differences
+        (b - a).
+    """
+    ra, rb = reported(mean_a, steps_a), reported(mean_b, steps_b)
+    common = [y for y in ra.columns if np.any(np.isclose(y, rb.columns))]
+    y = float(common[-1])
+    yb = rb.columns[np.argmin(np.abs(rb.columns - y))]
+    la, lb = labels
+    tab = pd.DataFrame({
+        f"{la}: level at year {y:g}, dB": ra[y],
+        f"{lb}: level at year {y:g}, dB": rb[yb],
+        f"{la}: growth, dB/yr": (ra[y] - ra[ra.columns[0]]) / y,
+        f"{lb}: growth, dB/yr": (rb[yb] - rb[rb.columns[0]]) / y})
+    tab["difference, dB/yr"] = tab.iloc[:, 3] - tab.iloc[:, 2]
+    return tab.set_axis(rough.nominal_mm(tab.index))
 
 
 def run(name: str, quick: bool = False, directory=None, executor="process",
@@ -82,11 +199,12 @@ def run(name: str, quick: bool = False, directory=None, executor="process",
         The sidecar.
     """
     kw = dict(RUNS[name])
+    traffic = list(kw.pop("traffic", SITE_TRAFFIC))
     if quick:
         kw.update(run_kwargs(True))
     label = name + ("_quick" if quick else "")
     mean, spread, meta, _ = growth.cached_grow(
-        label, params.SILENT_TRACK, list(SITE_TRAFFIC), directory=directory,
+        label, params.SILENT_TRACK, traffic, directory=directory,
         executor=executor, progress=progress, keep_profiles=False, **kw)
     return mean, spread, growth.read_cached_steps(label, directory), meta
 

@@ -164,7 +164,7 @@ def test_committed_site_runs_match_their_records_and_stay_in_bounds():
     for name, kw in years.RUNS.items():
         meta = json.loads((growth.RESULTS_DIR / f"{name}.json").read_text())
         rec = growth.parameter_record(
-            params.SILENT_TRACK, list(years.SITE_TRAFFIC),
+            params.SILENT_TRACK, list(kw.get("traffic", years.SITE_TRAFFIC)),
             rough.initial_spectrum(), kw["n_realisations"], kw["n_steps"],
             kw["years"], kw["seed"], kw["numerics"], params.CONTACT,
             params.WEAR, rough.DEFAULT_N_PER_BAND,
@@ -184,3 +184,36 @@ def test_every_committed_growth_level_is_finite_and_at_most_40_db():
         cols = [c for c in table.columns if str(c).startswith("mean_step_")]
         if cols:
             validity.check_levels(table[cols].to_numpy(), what=csv.name)
+
+
+def test_scatter_comparison_reads_both_runs_at_their_common_year():
+    idx = rough.initial_spectrum().index
+    a_years, b_years = [0.0, 1.0, 2.0, 3.0], [0.0, 0.5, 1.0, 1.5, 2.0]
+    mean_a = pd.DataFrame({k: rough.initial_spectrum() + 1.0 * y
+                           for k, y in enumerate(a_years)}, index=idx)
+    mean_b = pd.DataFrame({k: rough.initial_spectrum() + 3.0 * y
+                           for k, y in enumerate(b_years)}, index=idx)
+    steps_a = pd.DataFrame({"years": a_years, "reported": True})
+    steps_b = pd.DataFrame({"years": b_years,
+                            "reported": [True, False, True, False, True]})
+    tab = years.scatter_comparison(mean_a, steps_a, mean_b, steps_b)
+    assert tab.columns[0] == "no scatter: level at year 2, dB"
+    np.testing.assert_allclose(tab.iloc[:, 2], 1.0)
+    np.testing.assert_allclose(tab.iloc[:, 3], 3.0)
+    np.testing.assert_allclose(tab["difference, dB/yr"], 2.0)
+    np.testing.assert_allclose(tab.iloc[:, 1] - tab.iloc[:, 0], 4.0)
+
+
+def test_committed_scatter_convergence_matches_its_record():
+    """The study in K was made from today's parameters (notebook 04, 3b)."""
+    meta = json.loads((growth.RESULTS_DIR
+                       / "04_scatter_convergence.json").read_text())
+    assert meta["hash"] == growth.parameter_hash(years.scatter_record())
+    runs = meta["parameters"]["runs"]
+    assert "scatter" not in runs["no scatter"]["traffic"][0]
+    assert [runs[f"K = {k}"]["traffic"][0]["scatter"]["passages_per_step"]
+            for k in years.SCATTER_KS] == list(years.SCATTER_KS)
+    tab = years.cached_scatter_convergence()
+    assert list(tab.columns) == ["no scatter"] + [
+        f"K = {k}" for k in years.SCATTER_KS]
+    assert np.isfinite(tab.to_numpy()).all()
