@@ -14,6 +14,11 @@ and the spectrum after each step is the energy average of the realisations'
 band levels over the evaluated bays.  One step of a year is the paper's
 first approach, ``n_steps`` steps with intermediate profiles its second.
 
+A traffic class with a :class:`railcorr.params.TrafficScatter` passes as
+K drawn passages per realisation in every step (:mod:`railcorr.traffic`:
+the draws, shared by the realisations), and the step takes off the class's
+passages times their mean wear.
+
 Realisations are independent and run through a
 :class:`concurrent.futures.Executor` (default: a process pool over the
 machine's cores; any executor with ``submit`` works, e.g. a

@@ -180,7 +180,8 @@ def step_growth(out: Path, quick: bool, rows: list, figures: bool = True):
 
 
 def step_years(out: Path, quick: bool, rows: list, figures: bool = True):
-    """Notebook 04: the site's years (validity, converged steps, field).
+    """Notebook 04: the site's years (validity, converged steps, field,
+    traffic scatter).
 
     Tables only (notebook 04 draws them); ``figures`` is accepted for the
     common signature of the steps.
@@ -204,6 +205,17 @@ def step_years(out: Path, quick: bool, rows: list, figures: bool = True):
                  end["last_year"], float(req), "year"))
     rows.append(("site run: largest change on halving the step bound (dB)",
                  float(conv.abs().to_numpy().max()), float("nan"), "dB"))
+    sc, _, steps_sc, _ = years.run("04_site_22yr_scatter", quick=quick,
+                                   directory=directory, executor=ex)
+    table_sc = years.site_table(sc, steps_sc, req)
+    _csv(table_sc, out / "04_site_years_scatter.csv")
+    rows.append(("site run with traffic scatter: last year inside validity "
+                 "(years)", years.valid_years(steps_sc, req)["last_year"],
+                 float(req), "year"))
+    rows.append(("site run with traffic scatter: "
+                 f"{table_sc.index[0]} ({table_sc.iloc[0]['model read at']})",
+                 float(table_sc.iloc[0]["model"]),
+                 float(t["field_dominant_wavelength_mm"]), "mm"))
     for quantity, target in ((table.index[0], "field_dominant_wavelength_mm"),
                              (table.index[1], "field_dominant_wavelength_mm"),
                              (table.index[2], "sample_ptp_um"),

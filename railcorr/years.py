@@ -76,6 +76,7 @@ RUNS = {
                                "max_step_db": growth.MAX_STEP_DB / 2},
     "04_schemes_profiles": dict(SCHEME_KWARGS),
     "04_schemes_resynthesis": {**SCHEME_KWARGS, "scheme": "resynthesis"},
+    "04_site_22yr_scatter": {**run_kwargs(), "traffic": SCATTER_TRAFFIC},
 }
 
 
