@@ -46,8 +46,9 @@ from railcorr import wear as wr
 from railcorr.cache import (RESULTS_DIR, cached_table, parameter_hash,
                             plain, read_table, write_pair)
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
-from railcorr.validity import (DIAGNOSTIC_KEYS, VALIDITY, RailcorrWarning,
-                               Validity, check_levels, step_verdict)
+from railcorr.validity import (DIAGNOSTIC_KEYS, ENVELOPE_KEYS, VALIDITY,
+                               RailcorrWarning, Validity, check_levels,
+                               step_verdict)
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
            "cached_table", "cached_grow", "read_cached_grow",
@@ -661,6 +662,9 @@ def step_table(years, per_year, reported, changes, diags) -> pd.DataFrame:
                         "max_change_db": np.asarray(changes, dtype=float)},
                        index=pd.Index(range(len(years)), name="step"))
     keys = ("passage_steps",) + DIAGNOSTIC_KEYS
+    # the envelope geometry's counts, where its passages made them
+    keys += tuple(k for k in ENVELOPE_KEYS
+                  if any(k in dk for d in diags for dk in d))
     for key in keys:
         col = [0] + [max(int(d[k - 1].get(key, 0)) for d in diags)
                      for k in range(1, len(years))]

@@ -33,6 +33,19 @@ The thresholds and why (docs/model.md §5 and §6 give the model):
 ``patch_outside_filter_table`` = 1e-3
     The patch size left the tabulated range of the contact filter, which
     is then taken at the table's edge.  Same tolerance.
+``bridged_rail`` = 1e-3 (the envelope geometry only)
+    With ``Numerics.contact_geometry = "envelope"`` the wear position
+    cannot fold: the contact point of a rolling wheel only moves forward,
+    and where a trough is sharper than the wheel it jumps over it.  What
+    the envelope cannot represent is the contact there: the wheel rests
+    on two flanks at once (two patches, not one Hertzian ellipse), and
+    the rail it jumps over gets no wear although an elastic patch
+    (2a = 15 mm) would still reach into it.  ``bridged_rail_steps``
+    counts the jumped rail in wheel steps (length / ``v dt``), so that
+    its share of the passage's steps is the share of the rail bridged.
+    Same tolerance and reason as the floored curvature: up to 0.1 % of
+    the rail.  The linearised geometry has no such count (it never
+    jumps; its folds are counted instead).
 
 A run that leaves the range *stops*: :func:`railcorr.growth.grow` returns
 the steps up to the last one whose passages were all inside it, records
@@ -56,7 +69,7 @@ import numpy as np
 from railcorr import checks
 
 __all__ = ["RailcorrWarning", "Validity", "VALIDITY", "DIAGNOSTIC_KEYS",
-           "step_verdict"]
+           "ENVELOPE_KEYS", "step_verdict"]
 
 
 class RailcorrWarning(UserWarning):
@@ -68,6 +81,9 @@ class RailcorrWarning(UserWarning):
 DIAGNOSTIC_KEYS = ("lost_contact_steps", "unconverged_contact_steps",
                    "floored_curvature_steps", "wear_position_reversals",
                    "patch_outside_filter_table")
+#: The diagnostics of the envelope contact geometry only
+#: (``Numerics.contact_geometry = "envelope"``); absent counts are zero.
+ENVELOPE_KEYS = ("bridged_rail_steps",)
 
 
 @dataclass(frozen=True)
@@ -92,6 +108,9 @@ class Validity:
         Folds of the wheel-position to wear-position map.  Default 1e-3.
     patch_outside_filter_table : float
         Patch sizes outside the contact-filter table.  Default 1e-3.
+    bridged_rail : float
+        Share of the rail the contact point jumps over where the wheel
+        bridges a trough (envelope contact geometry only).  Default 1e-3.
     max_level_db : float, dB re 1 um
         Sanity bound on any band level written to a table, figure or
         cache (checked, never clipped).  Default 40.
@@ -103,6 +122,7 @@ class Validity:
     wear_position_reversals: float = 1e-3
     patch_outside_filter_table: float = 1e-3
     max_level_db: float = 40.0
+    bridged_rail: float = 1e-3
 
     def __post_init__(self):
         for name, v in asdict(self).items():
@@ -111,10 +131,10 @@ class Validity:
 
     def thresholds(self) -> dict:
         """Diagnostic key -> tolerated share of the time steps."""
-        return dict(zip(DIAGNOSTIC_KEYS, (
+        return dict(zip(DIAGNOSTIC_KEYS + ENVELOPE_KEYS, (
             self.lost_contact, self.unconverged_contact,
             self.floored_curvature, self.wear_position_reversals,
-            self.patch_outside_filter_table)))
+            self.patch_outside_filter_table, self.bridged_rail)))
 
 
 #: The default range of validity.
@@ -128,8 +148,9 @@ def step_verdict(step_diagnostics, validity: Validity = VALIDITY):
     ----------
     step_diagnostics : sequence of dict
         One dict per realisation: the summed passage counts of the step
-        (:data:`DIAGNOSTIC_KEYS`) and ``passage_steps``, the passages'
-        time steps.
+        (:data:`DIAGNOSTIC_KEYS`, and :data:`ENVELOPE_KEYS` where the
+        envelope geometry counts them) and ``passage_steps``, the
+        passages' time steps.
     validity : Validity
 
     Returns

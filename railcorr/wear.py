@@ -212,7 +212,7 @@ def moving_mean(values, n):
     return (c[..., hi] - c[..., lo]) / (hi - lo)
 
 
-def deposit(x_wear, depth, x_grid):
+def deposit(x_wear, depth, x_grid, max_gap=None):
     """Wear depth on a grid of rail positions from the wear-centre track.
 
     Each rail point ``x_g`` receives the (time-averaged) depth of the
@@ -221,6 +221,19 @@ def deposit(x_wear, depth, x_grid):
     not (a very large roughness), the samples are ordered by position
     first and the count of reversals is returned so the caller can report
     it.
+
+    Parameters
+    ----------
+    x_wear, depth : array_like
+        Wear positions (m) and depths (m) at successive instants.
+    x_grid : numpy.ndarray, m
+        The rail positions.
+    max_gap : float or None, m
+        With a number: a move of the wear centre longer than this between
+        two instants is a jump (the wheel bridging a trough,
+        :func:`railcorr.passage.envelope.bridged_gaps`): the rail points
+        strictly inside it get no wear instead of the interpolated depth.
+        None (default): no jumps.
 
     Returns
     -------
@@ -237,7 +250,18 @@ def deposit(x_wear, depth, x_grid):
         raise ValueError(
             f"wear grid [{x_grid[0]:.4f}, {x_grid[-1]:.4f}] m is not covered "
             f"by the wear-centre path [{x_wear[0]:.4f}, {x_wear[-1]:.4f}] m")
-    return np.interp(x_grid, x_wear, depth), reversals
+    out = np.interp(x_grid, x_wear, depth)
+    if max_gap is not None:
+        jump = np.flatnonzero(np.diff(x_wear) > max_gap)
+        if jump.size:
+            # the grid points strictly inside each jumped interval
+            lo = np.searchsorted(x_grid, x_wear[jump], side="right")
+            hi = np.searchsorted(x_grid, x_wear[jump + 1], side="left")
+            inside = np.zeros(x_grid.size + 1, dtype=int)
+            np.add.at(inside, lo, 1)
+            np.add.at(inside, hi, -1)
+            out[np.cumsum(inside)[:-1] > 0] = 0.0
+    return out, reversals
 
 
 def resistance_factor(r, dx, wear):

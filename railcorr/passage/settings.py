@@ -10,7 +10,7 @@ that keeps the wear spectrum of Fig. 4(a) accurate at any speed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -19,6 +19,10 @@ from railcorr import contact as hz
 from railcorr import wear as wr
 from railcorr.params import (CONTACT, Contact, Track, Wheelset, kmh,
                              to_kmh)
+
+
+#: The contact geometries of :attr:`Numerics.contact_geometry`.
+CONTACT_GEOMETRIES = ("linearised", "envelope")
 
 
 @dataclass(frozen=True)
@@ -87,6 +91,21 @@ class Numerics:
         Floor of ``(1/R - r'') R``, where a trough is sharper than the wheel.
     wear_dx : float, m
         Spacing of the wear grid (the paper's 0.5 mm).
+    contact_geometry : {"linearised", "envelope"}
+        Where the wheel touches a rough rail (docs/model.md §9, "Contact
+        geometry at high roughness").  ``"linearised"`` (default, the
+        paper's first-order rule): the roughness, slope and curvature of
+        the filtered profile at the wheel centre ``x``, the wear at
+        ``x + R r'(x)``; where the profile is curved more sharply than
+        the wheel the wear-position map folds and the curvature is
+        floored.  ``"envelope"``: the exact geometry of a rigid wheel
+        rolled over the filtered profile
+        (:func:`railcorr.passage.envelope.rolling_envelope`): the wheel
+        rides on the envelope, the patch and the wear are at the contact
+        point, which jumps across the troughs the wheel bridges (their
+        rail gets no wear; ``bridged_rail_steps`` counts it).  Needs
+        ``contact_shift`` on.  Left out of parameter records at its
+        default, so that the caches made before it keep their hashes.
     """
 
     dt: float = 1e-5
@@ -105,6 +124,8 @@ class Numerics:
     averaging_window: float = wr.AVERAGING_WINDOW
     curvature_floor: float = 0.05
     wear_dx: float = 0.5e-3
+    contact_geometry: str = field(default="linearised",
+                                  metadata={"omit_default": True})
 
     def __post_init__(self):
         def put(name, value):
@@ -136,6 +157,14 @@ class Numerics:
                 "Numerics.wear_offset ('carter', 'none' or a fraction of a)",
                 self.wear_offset, -1, 1))
         wr.wear_offset(self.wear_offset, np.zeros(1), np.zeros(1), np.ones(1), 1.0)
+        checks.choice("Numerics.contact_geometry", self.contact_geometry,
+                      CONTACT_GEOMETRIES)
+        if self.contact_geometry == "envelope" and not self.contact_shift:
+            raise ValueError(
+                "Numerics.contact_shift = False with contact_geometry = "
+                "'envelope': the envelope puts the patch and the wear at the "
+                "contact point by construction; allowed: contact_shift = "
+                "True, or contact_geometry = 'linearised'")
 
 
 def evaluation_window(track: Track, numerics: Numerics = Numerics()):

@@ -21,6 +21,7 @@ import scipy.sparse.linalg as spla
 from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
+from railcorr.passage.envelope import lagrange4, rolling_envelope
 from railcorr.passage.kernel import _HertzTables, _PatchRoughness, _Wheel
 from railcorr.passage.settings import (_check_time_step, contact_period,
                                        evaluation_window)
@@ -135,7 +136,9 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
             f"profile covers [{rp.x[0]:.4f}, {rp.x[-1]:.4f}] m but the "
             f"passage needs [{need_lo:.4f}, {need_hi:.4f}] m (run-in, "
             "evaluated bays, run-out and the patch half-length)")
-    r_tab, r1_tab, r2_tab = _filter_tables(rp, x, a_grid)
+    r_tab, r1_tab, r2_tab = _filter_tables(rp, x, a_grid,
+                                           numerics.contact_geometry,
+                                           wheelset.wheel_radius)
 
     k0, dk, ta, tb, tch, tc11 = _hertz_tables(wheelset, contact,
                                               numerics.curvature_floor)
@@ -169,17 +172,34 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
         n0=n0, f0=f0, gamma0=gamma0)
 
 
-def _filter_tables(profile, x, a_grid):
+def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None):
     """Patch-filtered roughness, slope and curvature along the wheel path.
 
     For each patch semi-axis of ``a_grid`` the filter of
     :func:`railcorr.roughness.patch_filter` is applied on the profile's own
     grid -- there it is a fixed set of weights, obtained from
     ``patch_filter`` itself applied to a unit impulse, so the definition is
-    shared -- and the result is carried to the wheel positions by 4-point
-    (cubic) Lagrange interpolation, which also gives the slope and the
-    curvature (errors O(dx^4), O(dx^3), O(dx^2) for the smooth filtered
-    profile).
+    shared.
+
+    ``geometry="linearised"`` (the default, docs/model.md §9): the result
+    is carried to the wheel positions by 4-point (cubic) Lagrange
+    interpolation (:func:`railcorr.passage.envelope.lagrange4`), which
+    also gives the slope and the curvature (errors O(dx^4), O(dx^3),
+    O(dx^2) for the smooth filtered profile): all three at the wheel
+    centre.
+
+    ``geometry="envelope"``: the wheel of ``radius`` rolls over each
+    filtered profile (:func:`railcorr.passage.envelope.rolling_envelope`).
+    The roughness the wheel rides on is the envelope height ``z_c(x)``;
+    the slope and the curvature are the filtered profile's at the contact
+    point ``xi*(x)``, where the patch is: the slope is then the envelope's
+    own slope ``z_c'`` and gives the exact contact shift
+    ``xi* - x = R r' / sqrt(1 + r'^2)``, and the curvature, at most
+    ``1/R`` by construction, sets the patch there.  The filter acts
+    first because the patch filter describes how the elastic patch sees
+    the rail (the surface a wheel with a patch of semi-axis ``a`` rests
+    on); a rigid circle is rolled over that surface, not over the raw
+    samples, which no patch of finite size follows.
 
     Returns
     -------
@@ -193,6 +213,11 @@ def _filter_tables(profile, x, a_grid):
     if i0 - k_max < 0 or i1 + k_max > profile.x.size:
         raise ValueError("profile too short for the patch filter near the "
                          "ends of the wheel path")
+    if geometry == "envelope":
+        # the contact point may lie ahead of or behind the wheel: filter as
+        # far as the profile allows (beyond, the window is cut: the ends of
+        # the path are in the tapered run-in and the run-out)
+        i0, i1 = k_max, profile.x.size - k_max
     seg = profile.r[i0 - k_max:i1 + k_max]
     ximp = dx * np.arange(-2 * k_max - 2, 2 * k_max + 3)
     impulse = rough.Profile(x=ximp, r=(np.abs(ximp) < 0.5 * dx).astype(float))
@@ -202,17 +227,13 @@ def _filter_tables(profile, x, a_grid):
         # weight of the profile sample at offset +k dx for a query at 0
         w = rough.patch_filter(impulse, -offsets, a)
         rf[:, j] = np.correlate(seg, w, mode="valid")
+    if geometry == "envelope":
+        x_rf = profile.x[0] + dx * i0
+        tabs = [rolling_envelope(rf[:, j], dx, x, radius, x0=x_rf)
+                for j in range(a_grid.size)]
+        return [np.column_stack([t[q] for t in tabs]) for q in (0, 2, 3)]
     # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
-    s = (x - profile.x[0]) / dx - i0
-    i = np.floor(s).astype(np.intp)
-    t = (s - i)[:, None]
-    nodes = np.stack([rf[i - 1], rf[i], rf[i + 1], rf[i + 2]])
-    w0 = np.stack([-t * (t - 1) * (t - 2) / 6, (t + 1) * (t - 1) * (t - 2) / 2,
-                   -(t + 1) * t * (t - 2) / 2, (t + 1) * t * (t - 1) / 6])
-    w1 = np.stack([-(3 * t**2 - 6 * t + 2) / 6, (3 * t**2 - 4 * t - 1) / 2,
-                   -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6]) / dx
-    w2 = np.stack([-(t - 1), 3 * t - 2, -(3 * t - 1), t]) / dx**2
-    return [np.einsum("kna,kn->na", nodes, wk[..., 0]) for wk in (w0, w1, w2)]
+    return lagrange4(rf, (x - profile.x[0]) / dx - i0, dx)
 
 
 @functools.lru_cache(maxsize=1024)

@@ -69,12 +69,21 @@ from railcorr import track as trk
 from railcorr import wear as wr
 from railcorr.params import (CONTACT, WEAR, Contact, Track, Wear, Wheelset,
                              kmh)
+from railcorr.passage.envelope import bridged_gaps
 from railcorr.passage.fast import _run_fast
 from railcorr.passage.reference import _run_reference
 from railcorr.passage.result import PassageResult
 from railcorr.passage.settings import Numerics, evaluation_window
 from railcorr.passage.setup import _prepare
 from railcorr.validity import VALIDITY, RailcorrWarning, Validity, step_verdict
+
+#: With ``Numerics.contact_geometry = "envelope"``: a move of the contact
+#: point longer than this many wheel steps ``v dt`` in one step is a jump
+#: across a bridged trough, and the rail inside gets no wear.  A contact
+#: point moving smoothly goes ``v dt / (1 - R r'')``: four steps are
+#: ``R r'' > 3/4``, within a quarter of bridging (the dwell and so the
+#: wear there are at most a quarter of a flat rail's).
+BRIDGE_JUMP_STEPS = 4.0
 
 
 def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
@@ -194,14 +203,26 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
     n_avg = max(1, int(round(numerics.averaging_window / S.dt)))
     depth_avg = wr.moving_mean(depth, n_avg)
     x_wear = S.x.copy()
-    if numerics.contact_shift:
+    envelope = numerics.contact_geometry == "envelope"
+    if envelope:
+        # the contact point of the envelope: r1 is the slope there.  Each
+        # column of the filter table has its own, never decreasing; their
+        # blend at the patch size of the instant can step back by the
+        # difference of two columns' contact points (one has jumped a
+        # trough, the other not yet): a rolling wheel's contact point
+        # does not move back, so the running maximum is taken
+        x_contact = np.maximum.accumulate(x_wear + R * r1
+                                          / np.sqrt(1.0 + r1 * r1))
+        x_wear = x_contact.copy()
+    elif numerics.contact_shift:
         x_wear = x_wear + R * r1
     x_wear = x_wear + wr.wear_offset(numerics.wear_offset, a, F, N,
                                      contact.friction)
     x_start, x_end = evaluation_window(track, numerics)
     n_grid = int(round((x_end - x_start) / numerics.wear_dx))
     grid = x_start + numerics.wear_dx * np.arange(n_grid)
-    depth_grid, reversals = wr.deposit(x_wear, depth_avg, grid)
+    max_gap = BRIDGE_JUMP_STEPS * S.speed * S.dt if envelope else None
+    depth_grid, reversals = wr.deposit(x_wear, depth_avg, grid, max_gap)
     res = PassageResult(
         time=S.dt * np.arange(S.x.size), x=S.x, normal_force=N,
         creep_force=F, creepage=gam, a=a, b=b, contact_speed=vc,
@@ -211,4 +232,14 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
         wear_depth=depth_grid, speed=S.speed, track=track,
         wheelset=wheelset, solver=solver, numerics=numerics)
     res.diagnostics["wear_position_reversals"] = reversals
+    if envelope:
+        # a contact point at rest (the running maximum) is no fold: only
+        # a wear position that moves back counts
+        res.diagnostics["wear_position_reversals"] = int(
+            np.count_nonzero(np.diff(x_wear) < 0))
+        # the rail the contact point jumps over, in wheel steps: its share
+        # of the passage's steps is the bridged share of the rail
+        lo, hi = bridged_gaps(x_contact, max_gap)
+        res.diagnostics["bridged_rail_steps"] = int(round(
+            float(np.sum(hi - lo)) / (S.speed * S.dt)))
     return res
