@@ -20,7 +20,7 @@ touched.  ``xi*`` never decreases: the candidates' slopes in ``x``
 increase with ``xi``, so the maximiser can only move forward.
 
 :func:`rolling_envelope` evaluates it for samples on a uniform grid
-(vectorised: the maximum over the grid samples within the largest
+(a compiled loop: the maximum over the grid samples within the largest
 possible contact shift, then Newton on the profile's 4-point Lagrange
 interpolant, the one the passage uses for the slope and curvature).
 :func:`sine_bridge_half_width` gives the bridged interval of a sine
@@ -36,6 +36,13 @@ import pandas as pd
 from scipy import optimize
 
 from railcorr import checks
+
+try:  # the compiled loop; without numba it runs interpreted (slowly)
+    import numba
+    _njit = numba.njit(cache=True)
+except ImportError:  # pragma: no cover
+    def _njit(f):
+        return f
 
 __all__ = ["rolling_envelope", "lagrange4", "sine_bridge_half_width",
            "bridged_gaps", "contact_maps"]
@@ -75,9 +82,59 @@ def lagrange4(values, s, dx=1.0):
     return [o[:, 0] for o in out] if flat else out
 
 
-def _sag(u, radius):
-    """``R - sqrt(R^2 - u^2)``, the circle's rise at offset ``u`` (stable)."""
-    return u * u / (radius + np.sqrt(radius * radius - u * u))
+@_njit
+def _lagrange_at(r, s, dx):
+    """:func:`lagrange4` of a 1-D ``r`` at one fractional index (compiled)."""
+    i = int(math.floor(s))
+    t = s - i
+    a, b, c, d = r[i - 1], r[i], r[i + 1], r[i + 2]
+    v = (-a * t * (t - 1) * (t - 2) / 6 + b * (t + 1) * (t - 1) * (t - 2) / 2
+         - c * (t + 1) * t * (t - 2) / 2 + d * (t + 1) * t * (t - 1) / 6)
+    d1 = (-a * (3 * t * t - 6 * t + 2) / 6 + b * (3 * t * t - 4 * t - 1) / 2
+          - c * (3 * t * t - 2 * t - 2) / 2 + d * (3 * t * t - 1) / 6) / dx
+    d2 = (-a * (t - 1) + b * (3 * t - 2) - c * (3 * t - 1) + d * t) / dx**2
+    return v, d1, d2
+
+
+@_njit
+def _envelope_loop(r, dx, x0, x, R, k_max, newton_steps, out):
+    """The envelope at each wheel position (compiled loop).
+
+    The best of the grid samples within ``k_max`` of the wheel (the first
+    of equal ones), then Newton on ``g'(xi) = r'(xi) + u / sqrt(R^2 -
+    u^2) = 0`` (``u = x - xi``) on the interpolant, kept within one sample
+    of that sample so that it stays on its branch.
+    """
+    n = r.shape[0]
+    s_hi = n - 3.000001
+    for i in range(x.shape[0]):
+        ic = int(math.floor((x[i] - x0) / dx + 0.5))
+        best = -np.inf
+        jb = ic
+        for k in range(-k_max, k_max + 1):
+            j = min(max(ic + k, 1), n - 3)
+            u = min(abs(x[i] - (x0 + dx * j)), 0.999 * R)
+            g = r[j] - u * u / (R + math.sqrt(R * R - u * u))
+            if g > best:
+                best = g
+                jb = j
+        xi = x0 + dx * jb
+        lo, hi = xi - dx, xi + dx
+        for _ in range(newton_steps):
+            s = min(max((xi - x0) / dx, 1.0), s_hi)
+            _, d1, d2 = _lagrange_at(r, s, dx)
+            u = x[i] - xi
+            root = math.sqrt(R * R - u * u)
+            hp = d2 - R * R / root**3
+            if hp < 0.0:
+                xi = min(max(xi - (d1 + u / root) / hp, lo), hi)
+        s = min(max((xi - x0) / dx, 1.0), s_hi)
+        v, d1, d2 = _lagrange_at(r, s, dx)
+        u = x[i] - xi
+        out[0, i] = v - u * u / (R + math.sqrt(R * R - u * u))
+        out[1, i] = xi
+        out[2, i] = d1
+        out[3, i] = d2
 
 
 def rolling_envelope(r, dx, x, radius, x0=0.0, newton_steps=3):
@@ -109,9 +166,18 @@ def rolling_envelope(r, dx, x, radius, x0=0.0, newton_steps=3):
     slope, curvature : numpy.ndarray, -, 1/m
         ``r'`` and ``r''`` of the interpolated profile at ``xi*``.  By
         construction ``curvature <= 1/R`` up to the interpolation error.
+
+    Notes
+    -----
+    The maximum is searched over the samples within
+    ``1.05 R max|r'| + 2 dx`` of the wheel, which bounds the contact
+    shift ``|xi* - x| = R |r'(xi*)| / sqrt(1 + r'^2)``.  Compiled with
+    numba: the 16 columns of the patch-filter table of a 20-bay passage
+    (43,000 steps) take 1.5 s against the linearised rule's 0.4 s, measured
+    at a load average of 16 on 2 cores (``benchmarks/bench_envelope.py``).
     """
-    r = np.asarray(r, dtype=float)
-    x = np.asarray(x, dtype=float)
+    r = np.ascontiguousarray(r, dtype=float)
+    x = np.ascontiguousarray(x, dtype=float)
     dx = float(checks.number("dx", dx, 0.0, lo_open=True, unit="m"))
     R = float(checks.number("radius", radius, 0.0, lo_open=True, unit="m"))
     s_x = (x - x0) / dx
@@ -123,37 +189,11 @@ def rolling_envelope(r, dx, x, radius, x0=0.0, newton_steps=3):
             f"wheel positions [{x.min():.4f}, {x.max():.4f}] m must lie 2 "
             f"samples inside the profile grid [{x0:.4f}, "
             f"{x0 + dx * (r.size - 1):.4f}] m")
-    # |xi* - x| = R |r'(xi*)| / sqrt(1 + r'^2) <= R max|r'|: the window
     slope_max = float(np.max(np.abs(np.diff(r)))) / dx
     k_max = int(math.ceil(1.05 * R * slope_max / dx)) + 2
-    offsets = np.arange(-k_max, k_max + 1)
-    ic = np.rint(s_x).astype(np.intp)
-    height = np.empty(x.size)
-    xi = np.empty(x.size)
-    chunk = max(1, 4_000_000 // offsets.size)
-    for c0 in range(0, x.size, chunk):
-        sl = slice(c0, c0 + chunk)
-        idx = np.clip(ic[sl, None] + offsets, 1, r.size - 3)
-        u = x[sl, None] - (x0 + dx * idx)
-        g = r[idx] - _sag(np.minimum(np.abs(u), 0.999 * R), R)
-        best = np.argmax(g, axis=1)
-        xi[sl] = x0 + dx * idx[np.arange(idx.shape[0]), best]
-    # Newton on g'(xi) = r'(xi) + u / sqrt(R^2 - u^2) = 0, u = x - xi,
-    # within one sample of the best grid point (that keeps the branch)
-    lo, hi = xi - dx, xi + dx
-    for _ in range(int(newton_steps)):
-        s = np.clip((xi - x0) / dx, 1.0, r.size - 3.000001)
-        _, d1, d2 = lagrange4(r, s, dx)
-        u = x - xi
-        root = np.sqrt(R * R - u * u)
-        h = d1 + u / root
-        hp = d2 - R * R / root**3
-        step = np.where(hp < 0, -h / np.where(hp < 0, hp, -1.0), 0.0)
-        xi = np.clip(xi + step, lo, hi)
-    s = np.clip((xi - x0) / dx, 1.0, r.size - 3.000001)
-    v, d1, d2 = lagrange4(r, s, dx)
-    height[:] = v - _sag(x - xi, R)
-    return height, xi, d1, d2
+    out = np.empty((4, x.size))
+    _envelope_loop(r, dx, float(x0), x, R, k_max, int(newton_steps), out)
+    return out[0], out[1], out[2], out[3]
 
 
 def bridged_gaps(contact_x, max_step):
