@@ -9,13 +9,16 @@ roughness was measured in 1996-2000, years :data:`FIELD_FIRST_YEAR` to
 :data:`RUNS` names the cached runs of notebook 04 and
 ``python -m railcorr reproduce``: the site's 22 years with adaptive steps
 (the default bound, :data:`railcorr.growth.MAX_STEP_DB`), the same with
-half the bound (the step-convergence study) and both schemes at reduced
-fidelity.  Each stops where it leaves the range of validity
+half the bound (the step-convergence study), both schemes at reduced
+fidelity, and the site's years with the envelope contact geometry
+(``04_bridging_site_22yr``, docs/model.md §9).  Each stops where it leaves the range of validity
 (:mod:`railcorr.validity`).  :func:`site_table` compares a run with the
 site, :func:`convergence` two runs with different bounds.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pandas as pd
@@ -65,6 +68,13 @@ RUNS = {
                                "max_step_db": growth.MAX_STEP_DB / 2},
     "04_schemes_profiles": dict(SCHEME_KWARGS),
     "04_schemes_resynthesis": {**SCHEME_KWARGS, "scheme": "resynthesis"},
+    # the site's years with the exact contact geometry of a rolling wheel
+    # (docs/model.md §9, "Contact geometry at high roughness")
+    "04_bridging_site_22yr": {**run_kwargs(), "numerics": passage.Numerics(
+        contact_geometry="envelope")},
+    # the same at the schemes' reduced fidelity, beside 04_schemes_profiles
+    "04_bridging_site_2x6": {**SCHEME_KWARGS, "numerics": passage.Numerics(
+        evaluated_bays=6, contact_geometry="envelope")},
 }
 
 
@@ -83,7 +93,11 @@ def run(name: str, quick: bool = False, directory=None, executor="process",
     """
     kw = dict(RUNS[name])
     if quick:
-        kw.update(run_kwargs(True))
+        small = run_kwargs(True)
+        # the run's own numerics (e.g. its contact geometry) at quick size
+        small["numerics"] = dataclasses.replace(
+            kw["numerics"], evaluated_bays=small["numerics"].evaluated_bays)
+        kw.update(small)
     label = name + ("_quick" if quick else "")
     mean, spread, meta, _ = growth.cached_grow(
         label, params.SILENT_TRACK, list(SITE_TRAFFIC), directory=directory,
@@ -221,13 +235,17 @@ def validity_shares(steps: pd.DataFrame, validity=None) -> pd.DataFrame:
     -------
     pandas.DataFrame
         Index: the steps' years (and a last row ``threshold``); columns:
-        the diagnostics of :data:`railcorr.validity.DIAGNOSTIC_KEYS`.
+        the diagnostics of :data:`railcorr.validity.DIAGNOSTIC_KEYS` (and
+        of :data:`railcorr.validity.ENVELOPE_KEYS` where the run counted
+        them: the envelope contact geometry).
     """
     from railcorr import validity as val
 
     v = val.VALIDITY if validity is None else validity
     n = steps["max_passage_steps"].where(steps["max_passage_steps"] > 0)
-    tab = pd.DataFrame({k: steps[f"max_{k}"] / n for k in val.DIAGNOSTIC_KEYS})
+    keys = val.DIAGNOSTIC_KEYS + tuple(      # the envelope's, where counted
+        k for k in val.ENVELOPE_KEYS if f"max_{k}" in steps)
+    tab = pd.DataFrame({k: steps[f"max_{k}"] / n for k in keys})
     tab.index = [f"{y:.4g}" for y in steps["years"]]
     tab.loc["threshold"] = pd.Series(v.thresholds())
     return tab.iloc[1:]           # step 0 has no passages
