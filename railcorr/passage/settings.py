@@ -21,6 +21,10 @@ from railcorr.params import (CONTACT, Contact, Track, Wheelset, kmh,
                              to_kmh)
 
 
+#: The contact geometries of :attr:`Numerics.contact_geometry`.
+CONTACT_GEOMETRIES = ("linearised", "envelope")
+
+
 @dataclass(frozen=True)
 class Numerics:
     """Numerical settings of a passage (defaults: the paper; docs/model.md §9).
@@ -120,6 +124,22 @@ class Numerics:
         matrices (all modes only; the complex modes of a new 50-bay track
         12-15x faster, the same modes to round-off: docs/model.md
         Sect. 9.1).
+
+    contact_geometry : {"linearised", "envelope"}
+        Where the wheel touches a rough rail (docs/model.md §9, "Contact
+        geometry at high roughness").  ``"linearised"`` (default, the
+        paper's first-order rule): the roughness, slope and curvature of
+        the filtered profile at the wheel centre ``x``, the wear at
+        ``x + R r'(x)``; where the profile is curved more sharply than
+        the wheel the wear-position map folds and the curvature is
+        floored.  ``"envelope"``: the exact geometry of a rigid wheel
+        rolled over the filtered profile
+        (:func:`railcorr.passage.envelope.rolling_envelope`): the wheel
+        rides on the envelope, the patch and the wear are at the contact
+        point, which jumps across the troughs the wheel bridges (their
+        rail gets no wear; ``bridged_rail_steps`` counts it).  Needs
+        ``contact_shift`` on.  Left out of parameter records at its
+        default, so that the caches made before it keep their hashes.
     """
 
     dt: float = 1e-5
@@ -149,6 +169,8 @@ class Numerics:
                                 metadata={"omit_default": True})
     eigen_method: str = field(default="dense",
                               metadata={"omit_default": True})
+    contact_geometry: str = field(default="linearised",
+                                  metadata={"omit_default": True})
 
     def __post_init__(self):
         def put(name, value):
@@ -189,6 +211,14 @@ class Numerics:
                 "Numerics.wear_offset ('carter', 'none' or a fraction of a)",
                 self.wear_offset, -1, 1))
         wr.wear_offset(self.wear_offset, np.zeros(1), np.zeros(1), np.ones(1), 1.0)
+        checks.choice("Numerics.contact_geometry", self.contact_geometry,
+                      CONTACT_GEOMETRIES)
+        if self.contact_geometry == "envelope" and not self.contact_shift:
+            raise ValueError(
+                "Numerics.contact_shift = False with contact_geometry = "
+                "'envelope': the envelope puts the patch and the wear at the "
+                "contact point by construction; allowed: contact_shift = "
+                "True, or contact_geometry = 'linearised'")
 
 
 def evaluation_window(track: Track, numerics: Numerics = Numerics()):
