@@ -14,10 +14,13 @@ offsets, with each of those nonlinearities switched off in turn
 returns one tidy table; :func:`linear_levels` gives the linear model's
 rows for the same offsets.
 
-The study computes every level, also outside the range of validity (it
-asks where the model leaves it): its runs use :data:`PERMISSIVE` and the
-table carries, per run, the diagnostic shares and a ``valid`` flag
-against the default :data:`railcorr.validity.VALIDITY`.
+The study asks where the model leaves its range of validity: its runs use
+:data:`PERMISSIVE` (so that every run finishes its year) and the table
+carries, per run, the diagnostic shares and a ``valid`` flag against the
+default :data:`railcorr.validity.VALIDITY`.  The growth of a run outside
+validity is not reported (NaN, never a clipped value): like every result
+of railcorr, the table shows no level from outside the range; its shares
+say why the run left it.
 """
 
 from __future__ import annotations
@@ -30,7 +33,8 @@ import pandas as pd
 from railcorr import growth, linear, params, passage
 from railcorr import roughness as rough
 from railcorr.cache import cached_table, plain, read_table
-from railcorr.validity import DIAGNOSTIC_KEYS, VALIDITY, Validity
+from railcorr.validity import (DIAGNOSTIC_KEYS, ENVELOPE_KEYS, VALIDITY,
+                               Validity)
 
 __all__ = ["OFFSETS_DB", "SWITCHES", "SPREADINGS", "PERMISSIVE",
            "level_study", "linear_levels", "cached_level_study",
@@ -122,7 +126,8 @@ def level_study(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
         One row per (switch, offset, band): ``switch``, ``offset_db``,
         ``wavelength_m``, ``nominal_mm``, ``initial_db``,
         ``growth_db`` (energy mean over the realisations, dB in the year),
-        ``spread_db`` (standard deviation of the realisations' growth),
+        ``spread_db`` (standard deviation of the realisations' growth;
+        both NaN, not reported, for a run outside validity),
         the run's largest share of each diagnostic over the realisations
         (``share_<key>``, of the passage's time steps) and ``valid``
         (inside :data:`railcorr.validity.VALIDITY`).
@@ -146,17 +151,26 @@ def level_study(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
                 shares[f"share_{key}"] = max(
                     d[0].get(key, 0) / max(d[0].get("passage_steps", 1), 1)
                     for d in diag)
-            valid = all(shares[f"share_{k}"] <= tol
+            for key in ENVELOPE_KEYS:     # the envelope geometry's counts
+                if any(key in d[0] for d in diag):
+                    shares[f"share_{key}"] = max(
+                        d[0].get(key, 0) / max(d[0].get("passage_steps", 1),
+                                               1) for d in diag)
+            valid = all(shares.get(f"share_{k}", 0.0) <= tol
                         for k, tol in VALIDITY.thresholds().items())
             spec = g.spectra
+            growth_db = (spec[1] - spec[0]).to_numpy()
+            spread_db = (per.std(axis=0, ddof=1) if per.shape[0] > 1
+                         else np.zeros(per.shape[1]))
+            if not valid:       # outside validity: not reported
+                growth_db = np.full_like(growth_db, np.nan)
+                spread_db = np.full_like(spread_db, np.nan)
             rows.append(pd.DataFrame({
                 "switch": label, "offset_db": float(off),
                 "wavelength_m": spec.index.to_numpy(),
                 "nominal_mm": rough.nominal_mm(spec.index),
                 "initial_db": spec[0].to_numpy(),
-                "growth_db": (spec[1] - spec[0]).to_numpy(),
-                "spread_db": (per.std(axis=0, ddof=1) if per.shape[0] > 1
-                              else np.zeros(per.shape[1])),
+                "growth_db": growth_db, "spread_db": spread_db,
                 **shares, "valid": valid}))
     return pd.concat(rows, ignore_index=True)
 
@@ -206,19 +220,29 @@ def _decode(table: pd.DataFrame, labels) -> pd.DataFrame:
     return out
 
 
+#: Suffix of the cache of a study's rows (offset, band, initial level,
+#: diagnostic shares, validity); the study's own name holds the growth of
+#: the runs inside validity only.
+RUNS_SUFFIX = "_runs"
+_GROWTH = ["growth_db", "spread_db"]
+
+
 def cached_level_study(name: str, directory=None, **kwargs):
     """:func:`level_study` through :func:`railcorr.cache.cached_table`.
 
     ``kwargs`` as :func:`level_study` (``executor`` and ``progress`` do not
-    enter the record).  The cache holds numbers only: the switch as its
-    position among the record's ``switches``, ``valid`` as 0/1
-    (:func:`read_level_study` reads it back).
+    enter the record).  Two caches of one record, numbers only: ``name``
+    holds the growth of the rows inside validity (indexed by row), ``name``
+    + :data:`RUNS_SUFFIX` every row's switch (its position among the
+    record's ``switches``), offset, band, initial level, diagnostic shares
+    and ``valid`` (0/1).  No cache holds a level from outside validity;
+    :func:`read_level_study` joins the two back (NaN growth outside).
 
     Returns
     -------
     (pandas.DataFrame, dict, bool)
-        The table as :func:`level_study` returns it, the sidecar, and
-        whether the cache was reused.
+        The table as :func:`level_study` returns it, the growth cache's
+        sidecar, and whether both caches were reused.
     """
     kw = dict(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
               offsets_db=OFFSETS_DB, switches=None, n_realisations=7,
@@ -228,21 +252,47 @@ def cached_level_study(name: str, directory=None, **kwargs):
                           kw["switches"], kw["n_realisations"],
                           kw["numerics"], kw["seed"])
     labels = list(record["switches"])
-    table, meta, reused = cached_table(
-        name, record, lambda: _encode(level_study(**kw), labels), directory)
-    return _decode(table, labels), meta, reused
+    memo = {}
+
+    def part(which):
+        if not memo:
+            memo["rows"], memo["growth"] = _split(
+                _encode(level_study(**kw), labels))
+        return memo[which]
+
+    rows, _, reused_rows = cached_table(name + RUNS_SUFFIX, record,
+                                        lambda: part("rows"), directory)
+    grown, meta, reused = cached_table(name, record,
+                                       lambda: part("growth"), directory)
+    return _decode(_join(rows, grown), labels), meta, reused and reused_rows
+
+
+def _split(table: pd.DataFrame):
+    """An encoded study as its rows and the growth inside validity."""
+    rows = table.drop(columns=_GROWTH)
+    grown = table.loc[table["valid"] == 1, _GROWTH]
+    return rows, grown
+
+
+def _join(rows: pd.DataFrame, grown: pd.DataFrame) -> pd.DataFrame:
+    out = rows.join(grown)
+    cols = list(rows.columns)
+    at = cols.index("initial_db") + 1
+    return out[cols[:at] + _GROWTH + cols[at:]]
 
 
 def read_level_study(name: str, directory=None):
     """A committed level study without recomputing: ``(table, meta)``.
 
-    ``None`` when the cache is absent.
+    ``None`` when the caches are absent.
     """
     got = read_table(name, directory)
-    if got is None:
+    rows = read_table(name + RUNS_SUFFIX, directory)
+    if got is None or rows is None:
         return None
-    table, meta = got
-    return _decode(table, meta["parameters"]["switches"]), meta
+    grown, meta = got
+    return _decode(_join(rows[0], grown), meta["parameters"]["switches"]), \
+        meta
 
 
 def growth_law_fits(mean: pd.DataFrame, steps: pd.DataFrame,

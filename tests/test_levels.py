@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 from scipy import special
 
-from railcorr import levels, params, passage
+from railcorr import cache, levels, params, passage
 from railcorr import roughness as rough
 from railcorr import wear as wr
 from railcorr.cache import plain
@@ -220,7 +220,25 @@ def test_level_study_table_shape(small_study):
     first = tab[tab["switch"] == "full model"].groupby("offset_db")
     init = first["initial_db"].mean()
     assert init[10.0] - init[0.0] == pytest.approx(10.0, abs=1e-9)
-    assert (tab["spread_db"] >= 0).all() and tab["growth_db"].notna().all()
+    ok = tab["valid"].to_numpy()
+    assert (tab["spread_db"][ok] >= 0).all()
+    # growth is reported inside validity only (NaN outside, never clipped)
+    assert tab["growth_db"][ok].notna().all()
+    assert tab["growth_db"][~ok].isna().all()
+
+
+def test_committed_study_holds_no_growth_from_outside_validity():
+    """The growth cache carries the runs inside validity only; the rows
+    cache says, for every run, why it left (notebook 04, 3a)."""
+    grown, meta = cache.read_table("04_levels_growth")
+    rows, meta_rows = cache.read_table("04_levels_growth"
+                                       + levels.RUNS_SUFFIX)
+    assert meta["hash"] == meta_rows["hash"]
+    assert set(grown.index) == set(rows.index[rows["valid"] == 1])
+    assert (rows["valid"] == 0).any()       # +15 and +20 dB leave validity
+    assert np.isfinite(grown.to_numpy()).all()
+    tab, _ = levels.read_level_study("04_levels_growth")
+    assert tab.loc[~tab["valid"], "growth_db"].isna().all()
 
 
 def test_level_study_is_reproducible_per_seed(small_study):

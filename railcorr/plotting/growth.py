@@ -256,7 +256,8 @@ def plot_level_growth(study: pd.DataFrame, linear: pd.DataFrame,
         Nominal bands, one panel each.
     switches : sequence of str, optional
         The switches drawn (default all in ``study``).  Runs outside the
-        range of validity are drawn with open markers.
+        range of validity have no growth (the study does not report it);
+        the offsets where every drawn switch is outside are shaded.
     """
     switches = list(dict.fromkeys(study["switch"])) if switches is None \
         else list(switches)
@@ -270,22 +271,23 @@ def plot_level_growth(study: pd.DataFrame, linear: pd.DataFrame,
             d = d.sort_values("offset_db")
             line, = ax.plot(d["offset_db"], d["growth_db"], color=f"C{c}",
                             lw=1.2, label=sw)
-            ok = d["valid"].to_numpy(dtype=bool)
-            ax.plot(d["offset_db"][ok], d["growth_db"][ok], "o", ms=4,
+            ax.plot(d["offset_db"], d["growth_db"], "o", ms=4,
                     color=line.get_color())
-            ax.plot(d["offset_db"][~ok], d["growth_db"][~ok], "o", ms=5,
-                    mfc="none", color=line.get_color())
         lin = linear[np.isclose(linear["nominal_mm"], mm)].sort_values(
             "offset_db")
         ax.plot(lin["offset_db"], lin["growth_db"], "k--", lw=1.5,
                 label="railcorr.linear")
         ax.axhline(0, color="0.6", lw=0.6)
+        drawn = study[study["switch"].isin(switches)]
+        outside = ~drawn.groupby("offset_db")["valid"].any()
+        for off in outside.index[outside.to_numpy()]:
+            ax.axvspan(off - 2.5, off + 2.5, color="0.9", lw=0, zorder=0)
         ax.set_title(f"{mm:g} mm band")
         ax.set_xlabel("initial spectrum + offset, dB")
     np.atleast_1d(axes)[0].set_ylabel("growth in one year, dB")
     np.atleast_1d(axes)[-1].legend(fontsize=7, loc="upper left")
-    fig.suptitle("growth against the initial level (open markers: outside "
-                 "the range of validity)", fontsize=10)
+    fig.suptitle("growth against the initial level (shaded: outside the "
+                 "range of validity, not reported)", fontsize=10)
     return fig
 
 
