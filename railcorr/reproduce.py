@@ -216,6 +216,15 @@ def step_years(out: Path, quick: bool, rows: list, figures: bool = True):
                  f"{table_sc.index[0]} ({table_sc.iloc[0]['model read at']})",
                  float(table_sc.iloc[0]["model"]),
                  float(t["field_dominant_wavelength_mm"]), "mm"))
+    env, _, steps_env, _ = years.run("04_bridging_site_22yr", quick=quick,
+                                     directory=directory, executor=ex)
+    _csv(years.site_table(env, steps_env, req),
+         out / "04_site_years_envelope.csv")
+    rows.append(("site run with the envelope contact geometry: last year "
+                 "inside validity (years)",
+                 years.valid_years(steps_env, req)["last_year"], float(req),
+                 "year"))
+    _level_study(out, quick, rows, directory, ex)
     for quantity, target in ((table.index[0], "field_dominant_wavelength_mm"),
                              (table.index[1], "field_dominant_wavelength_mm"),
                              (table.index[2], "sample_ptp_um"),
@@ -223,6 +232,30 @@ def step_years(out: Path, quick: bool, rows: list, figures: bool = True):
         rows.append((f"site: {quantity} ({table.loc[quantity, 'model read at']})",
                      float(table.loc[quantity, "model"]), float(t[target]),
                      quantity.rsplit(", ", 1)[-1]))
+
+
+def _level_study(out, quick, rows, directory, executor):
+    """Notebook 04 §3a: the growth of a year against the initial level
+    (quick: the full model and linearised wear at +0 and +10 dB, one
+    realisation of 4 bays)."""
+    from railcorr import levels
+
+    kw = {}
+    if quick:
+        kw = dict(offsets_db=(0.0, 10.0),
+                  switches=["full model", "linearised wear"],
+                  n_realisations=1, numerics=passage.Numerics(
+                      evaluated_bays=4))
+    study, _, _ = levels.cached_level_study(
+        "04_levels_growth" + ("_quick" if quick else ""),
+        directory=directory, executor=executor, **kw)
+    _csv(study, out / "04_level_study.csv")
+    at16 = study[np.isclose(study["nominal_mm"], 16.0)
+                 & (study["switch"] == "full model")].set_index("offset_db")
+    for off in (0.0, 10.0):
+        rows.append((f"growth in a year at 16 mm, initial spectrum "
+                     f"+{off:g} dB (dB)", float(at16.loc[off, "growth_db"]),
+                     float("nan"), "dB"))
 
 
 STEPS = [step_track, step_roughness, step_passage, step_growth, step_years]
