@@ -309,6 +309,35 @@ def test_same_input_same_result(rough_runs):
                                   rough_runs["fast"].wear_depth)
 
 
+def test_passages_in_one_loop_equal_single_passages(rough_runs):
+    """simulate_many: each rail's passage is simulate's, bit for bit, and
+    the rails do not leak into one another (a rougher neighbour, a smooth
+    one)."""
+    profs = [_rough(TRACK), _rough(TRACK, seed=5, scale=3.0), _smooth(TRACK)]
+    many = passage.simulate_many(TRACK, WHEEL, profs, numerics=SHORT)
+    assert len(many) == 3
+    np.testing.assert_array_equal(many[0].wear_depth,
+                                  rough_runs["fast"].wear_depth)
+    for prof, res in zip(profs[1:], many[1:]):
+        one = passage.simulate(TRACK, WHEEL, prof, numerics=SHORT)
+        for name in ("normal_force", "creep_force", "creepage",
+                     "rail_surface_velocity", "wear_depth"):
+            np.testing.assert_array_equal(getattr(res, name),
+                                          getattr(one, name))
+        assert res.diagnostics["batch"] == 3
+    assert not np.array_equal(many[1].wear_depth, many[2].wear_depth)
+
+
+def test_passages_in_one_loop_refuse_bad_profiles():
+    with pytest.raises(TypeError, match="profiles"):
+        passage.simulate_many(TRACK, WHEEL, _smooth(TRACK), numerics=SHORT)
+    with pytest.raises(ValueError, match="at least one"):
+        passage.simulate_many(TRACK, WHEEL, [], numerics=SHORT)
+    with pytest.raises(TypeError, match=r"profiles\[1\]"):
+        passage.simulate_many(TRACK, WHEEL, [_smooth(TRACK), None],
+                              numerics=SHORT)
+
+
 def test_time_step_too_coarse_for_the_contact_is_refused():
     with pytest.raises(ValueError, match="too large for the contact"):
         passage.simulate(TRACK, WHEEL, _smooth(TRACK),

@@ -11,7 +11,8 @@ The model and its two solvers are described in
   both solvers share (numba);
 - ``fast``      -- the fast solver: complex-mode start, runs the kernel;
 - ``reference`` -- the reference solver: Newmark on the full FE track;
-- ``simulate``  -- :func:`simulate`, the entry point, and the wear it leaves;
+- ``simulate``  -- :func:`simulate` and :func:`simulate_many` (several
+  rails in one loop), the entry points, and the wear they leave;
 - ``result``    -- :class:`PassageResult`, :func:`wear_spectrum`,
   :func:`startup_transient`;
 - ``cases``     -- the paper's cases of Fig. 4(a) and their runs.
@@ -26,14 +27,15 @@ from railcorr.passage.settings import (DT_MAX, DT_SHORTEST_WAVELENGTH,
                                        contact_period, evaluation_window,
                                        max_time_step)
 from railcorr.passage.setup import element_flexibility
-from railcorr.passage.simulate import simulate
+from railcorr.passage.simulate import simulate, simulate_many
 
 # the public classes name their public home (in messages, reprs, pickles)
 for _cls in (Case, Numerics, PassageResult):
     _cls.__module__ = __name__
 del _cls
 
-__all__ = ["Numerics", "PassageResult", "simulate", "wear_spectrum",
+__all__ = ["Numerics", "PassageResult", "simulate", "simulate_many",
+           "wear_spectrum",
            "startup_transient", "max_time_step", "DT_MAX",
            "DT_STEPS_PER_WAVELENGTH", "DT_SHORTEST_WAVELENGTH",
            "evaluation_window", "contact_period", "element_flexibility",

@@ -1,11 +1,13 @@
 """The fast solver: complex modes of the track, the compiled time loop.
 
 Starts the complex-mode state from the quasi-static track state and runs
-:func:`railcorr.passage.kernel._fast_loop`.
+:func:`railcorr.passage.kernel._fast_loop` over every profile of the set-up
+at once.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -18,26 +20,95 @@ from railcorr.passage.settings import Numerics
 from railcorr.passage.setup import _quasi_static_start, _Setup
 
 
+@functools.lru_cache(maxsize=8)
+def _mode_rows(track: Track, f_max_hz: float):
+    """The output and input rows of the complex modes, real and imaginary
+    parts apart (contiguous, for the kernel), cached like the modes."""
+    cm = complex_modes(track, f_max_hz)
+    rows = []
+    for a in (cm.Rw_weighted, cm.Rv_weighted, cm.Lin):
+        rows += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
+    return tuple(rows)
+
+
+def _step_weights(lam, dt):
+    """The first-order-hold update of a complex mode over one step.
+
+    ``e = exp(lam dt)``; ``G1 = (e - 1 - lam dt) / (lam^2 dt)`` weights the
+    end-of-step force in the state at the end of the step, ``G0 - G1`` (with
+    ``G0 = (e - 1) / lam``) the same force in the prediction for the next
+    step, and ``h = e G1 + G0 - G1`` in that prediction made from the
+    predicted state (:func:`railcorr.passage.kernel._advance`).
+    """
+    e = np.exp(lam * dt)
+    g0 = (e - 1.0) / lam
+    g1 = (e - 1.0 - lam * dt) / (lam * lam * dt)
+    return e, g0 - g1, e * g1 + (g0 - g1)
+
+
+def _element_runs(S: _Setup, cm):
+    """:func:`_element_tables` over the runs of steps in one element.
+
+    The wheel stays hundreds of steps in an element: the tables are made
+    from the first row of each run (the same distinct rows, hence the same
+    tables), and the run's table row is repeated over its steps.
+    """
+    n = S.dofs.shape[0]
+    change = np.ones(n, bool)
+    change[1:] = np.any(S.dofs[1:] != S.dofs[:-1], axis=1)
+    first = np.flatnonzero(change)
+    elem, Gw, Gv = _element_tables(S.dofs[first], cm, S.dt)
+    elem = np.repeat(elem, np.diff(np.append(first, n)))
+    return np.ascontiguousarray(elem), Gw, Gv
+
+
 def _run_fast(S: _Setup, track: Track, numerics: Numerics):
+    """Every profile of ``S`` through the compiled loop.
+
+    Returns
+    -------
+    out : numpy.ndarray, (n_profiles, 12, n_steps + 1)
+    counts : numpy.ndarray of int, (n_profiles, 4)
+        Lost contact, floored curvature, patch outside the filter table,
+        unconverged contact solve (steps).
+    info : dict
+    """
     f_max = numerics.f_max_hz if numerics.f_max_hz is not None else math.inf
     cm = complex_modes(track, f_max)
     model = trk.build(track)
-    out = np.zeros((12, S.x.size))
     u0, v0, vw0 = _quasi_static_start(S, model)
     md = _modes(track, f_max)
     mu0 = md.shapes.T @ (model.M @ u0)
     mv0 = md.shapes.T @ (model.M @ v0)
     z0 = cm.Vinv @ np.concatenate([mu0, mv0])
-    elem, Gw, Gv = _element_tables(S.dofs, cm, S.dt)
+    e, g0m1, h = _step_weights(cm.lam, S.dt)
+    # the state predicted for step 1 from z0 under the static load and creep
+    # at x[0], and the modal rail displacement under the wheel there
+    d0 = S.dofs[0]
+    free = d0 >= 0
+    dd = np.where(free, d0, 0)
+    cin = np.where(free, S.nw[0] * S.n0 - S.head * S.npsi[0] * S.f0, 0.0)
+    wz1 = e * z0 + g0m1 * (cin @ cm.Lin[dd])
+    w0 = float(np.where(free, S.nw[0], 0.0)
+               @ (cm.Rw_weighted[dd] @ z0).real)
+    elem, Gw, Gv = _element_runs(S, cm)
     path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs, nw=S.nw,
                  npsi=S.npsi, g_el=S.g_el)
+    Rw_re, Rw_im, Rv_re, Rv_im, L_re, L_im = _mode_rows(track, f_max)
     modes = _TrackModes(
-        lam=cm.lam, Lin=cm.Lin, Rw=cm.Rw_weighted, Rv=cm.Rv_weighted,
-        elem=elem, Gw=Gw, Gv=Gv, g_res=cm.g_res,
+        e_re=np.ascontiguousarray(e.real), e_im=np.ascontiguousarray(e.imag),
+        h_re=np.ascontiguousarray(h.real), h_im=np.ascontiguousarray(h.imag),
+        Rw_re=Rw_re, Rw_im=Rw_im, Rv_re=Rv_re, Rv_im=Rv_im, L_re=L_re,
+        L_im=L_im, elem=elem, Gw=Gw, Gv=Gv, g_res=cm.g_res,
         g_res_dx=cm.g_res_x[1] - cm.g_res_x[0], spacing=cm.spacing,
         x_ref=model.centre_sleeper_x)
-    start = _Start(n0=S.n0, f0=S.f0, gamma0=S.gamma0, vw0=vw0)
-    counts = _fast_loop(path, modes, np.ascontiguousarray(z0),
-                        S.patch_roughness(), S.hertz_tables(), S.wheel(),
-                        start, out)
+    start = _Start(n0=S.n0, f0=S.f0, gamma0=S.gamma0, vw0=vw0, w0=w0,
+                   wz_re=np.ascontiguousarray(wz1.real),
+                   wz_im=np.ascontiguousarray(wz1.imag))
+    roughness = S.patch_roughness()
+    n_prof = roughness.r.shape[0]
+    out = np.zeros((n_prof, 12, S.x.size))
+    counts = np.zeros((n_prof, 4), dtype=np.int64)
+    _fast_loop(path, modes, roughness, S.hertz_tables(), S.wheel(), start,
+               out, counts)
     return out, counts, {"modes": cm.n_modes}

@@ -53,12 +53,22 @@ class _Path(NamedTuple):
 
 
 class _TrackModes(NamedTuple):
-    """The track reduced to complex modes (:mod:`railcorr.passage.modes`)."""
+    """The track reduced to complex modes (:mod:`railcorr.passage.modes`).
 
-    lam: np.ndarray      # (k,) eigenvalues
-    Lin: np.ndarray      # (n_dof, k) modal input per DOF
-    Rw: np.ndarray       # (n_dof, k) displacement output, times the weight
-    Rv: np.ndarray       # (n_dof, k) velocity output, times the weight
+    Structure of arrays: real and imaginary parts apart, each contiguous
+    over the modes, so that the mode loops vectorise.
+    """
+
+    e_re: np.ndarray     # (k,) exp(lam dt), the step's state transition
+    e_im: np.ndarray
+    h_re: np.ndarray     # (k,) its input weight exp(lam dt) G1 + G0 - G1
+    h_im: np.ndarray
+    Rw_re: np.ndarray    # (n_dof, k) displacement output, times the weight
+    Rw_im: np.ndarray
+    Rv_re: np.ndarray    # (n_dof, k) velocity output, times the weight
+    Rv_im: np.ndarray
+    L_re: np.ndarray     # (n_dof, k) modal input per DOF
+    L_im: np.ndarray
     elem: np.ndarray     # (n,) row of the element tables at each step
     Gw: np.ndarray       # (n_el, 4, 4) instantaneous flexibility: w
     Gv: np.ndarray       # (n_el, 4, 4) and psi_dot, per force
@@ -69,12 +79,16 @@ class _TrackModes(NamedTuple):
 
 
 class _PatchRoughness(NamedTuple):
-    """Patch-filtered roughness along the path, per patch semi-axis."""
+    """Patch-filtered roughness along the path, per patch semi-axis.
+
+    One table per profile: ``r[j]`` is profile ``j``'s (the fast kernel
+    runs all of them; the reference solver takes one, ``r`` then 2-D).
+    """
 
     a_grid: np.ndarray   # (n_a,) semi-axes a, m
-    r: np.ndarray        # (n, n_a) filtered roughness, m
-    r1: np.ndarray       # (n, n_a) its slope
-    r2: np.ndarray       # (n, n_a) its curvature, 1/m
+    r: np.ndarray        # (n_prof, n, n_a) filtered roughness, m
+    r1: np.ndarray       # (n_prof, n, n_a) its slope
+    r2: np.ndarray       # (n_prof, n, n_a) its curvature, 1/m
 
 
 class _HertzTables(NamedTuple):
@@ -105,12 +119,15 @@ class _Wheel(NamedTuple):
 
 
 class _Start(NamedTuple):
-    """The steady state the passage starts from."""
+    """The steady state the passage starts from (the same for every profile)."""
 
     n0: float            # normal force, N
     f0: float            # creep force, N
     gamma0: float        # creepage
     vw0: float           # vertical velocity of the wheel (and rail), m/s
+    w0: float            # modal rail displacement under the wheel, m
+    wz_re: np.ndarray    # (k,) complex-mode state predicted for step 1
+    wz_im: np.ndarray
 
 
 class _RailAtWheel(NamedTuple):
@@ -258,115 +275,80 @@ def _contact_inputs(i, a_prev, roughness, hertz, radius):
     return r, r1, r2, kx, alpha, beta, ch, c11, floored, out
 
 
+#: Modes per block of the mode loop: the block's combined rows and every
+#: profile's states stay in the L1 cache while the profiles run over it.
+_BLOCK = 128
+
+
 @_njit
-def _fast_loop(path, modes, z0, roughness, hertz, wheel, start, out):
-    """Time loop of the fast solver.
+def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
+    """Time loop of the fast solver, for one or several profiles at once.
 
     The wheel runs along ``path`` (:class:`_Path`) over the track of
-    ``modes`` (:class:`_TrackModes`, complex-mode state ``z0`` at the
-    start), with the roughness and the Hertz tables of ``roughness`` and
-    ``hertz``, the ``wheel`` (:class:`_Wheel`) starting from ``start``
-    (:class:`_Start`); the outputs of every step go in ``out`` (12 rows).
+    ``modes`` (:class:`_TrackModes`), with the Hertz tables ``hertz``, the
+    ``wheel`` (:class:`_Wheel`) starting from ``start`` (:class:`_Start`),
+    once over each profile's roughness of ``roughness``
+    (:class:`_PatchRoughness`, ``r[j]`` for profile ``j``).  The outputs of
+    every step go in ``out[j]`` (12 rows), the counts of lost contact,
+    floored curvature, patches outside the filter table and unconverged
+    solves in ``counts[j]``.
 
-    ``Rw`` and ``Rv`` come multiplied by the modes' weights (2 for a
-    conjugate pair).  Two passes over the complex modes per step: (A) the displacement and
-    rotation-velocity outputs of the predicted state at the element's four
-    DOFs (real parts of dot products); (B) once the contact forces are
-    known, the modal input ``p``, the end-of-step state ``z = wz + G1 p``
-    and its prediction for the next step, ``wz = e z + (G0 - G1) p``.  The
-    instantaneous flexibilities ``sum G1 R L`` are element tables
-    (``Gw``, ``Gv``: 4 x 4 per element), contracted with the shape
-    functions.
+    The profiles share the path, the modes and the tables; only the
+    roughness, hence the forces and the states, differ.  Per step: the
+    contact of every profile (the rail under the wheel is linear in N and
+    F, :class:`_RailAtWheel`), then one pass over the modes (:func:`_advance`)
+    that takes each profile's state to the end of the step, predicts it to
+    the next one and forms the outputs there.  A profile's arithmetic does
+    not depend on the others, nor on how many run together.
     """
     x, dt, speed, dofs, nw, npsi, g_el = path
-    lam, Lin, Rw, Rv, elem, Gw, Gv, g_res, g_res_dx, spacing, x_ref = modes
+    (e_re, e_im, h_re, h_im, Rw_re, Rw_im, Rv_re, Rv_im, L_re, L_im, elem,
+     Gw, Gv, g_res, g_res_dx, spacing, x_ref) = modes
+    a_grid, r_all, r1_all, r2_all = roughness
     radius, head = wheel.radius, wheel.head
-    n0, f0, gamma0, vw0 = start
+    n0, f0, gamma0, vw0 = start.n0, start.f0, start.gamma0, start.vw0
+    n_prof = r_all.shape[0]
     n_steps = x.shape[0]
-    k = lam.shape[0]
-    e = np.exp(lam * dt)
-    gam0_c = (e - 1.0) / lam
-    gam1 = (e - 1.0 - lam * dt) / (lam * lam * dt)
-    g0m1 = gam0_c - gam1
-    wz = np.zeros(k, dtype=np.complex128)    # predicted state for the step
-    cin = np.zeros(4)
-    dd = np.zeros(4, dtype=np.int64)
+    k = e_re.shape[0]
+    wz_re = np.empty((n_prof, k))            # state predicted for the step
+    wz_im = np.empty((n_prof, k))
+    for j in range(n_prof):
+        wz_re[j] = start.wz_re
+        wz_im[j] = start.wz_im
+    zw = np.empty(n_prof)
+    vw = np.full(n_prof, vw0)
+    omega = np.full(n_prof, speed * (1.0 + gamma0) / radius)
+    n_c = np.full(n_prof, n0)
+    f_c = np.full(n_prof, f0)
+    a_prev = np.empty(n_prof)
+    rw_z = np.zeros(n_prof)                  # modal outputs at the wheel
+    rv_z = np.zeros(n_prof)
+    counts[:, :] = 0
 
-    # ---- start: state z0, input at x[0] under the static load and creep
-    for j in range(4):
-        dd[j] = max(dofs[0, j], 0)
-        cin[j] = (nw[0, j] * n0 - head * npsi[0, j] * f0) if dofs[0, j] >= 0 \
-            else 0.0
-    w_r = 0.0
-    for j in range(4):
-        if dofs[0, j] < 0:
-            continue
-        sw = 0.0
-        for q in range(k):
-            sw += (Rw[dofs[0, j], q] * z0[q]).real
-        w_r += nw[0, j] * sw
-    for q in range(k):
-        p = (Lin[dd[0], q] * cin[0] + Lin[dd[1], q] * cin[1]
-             + Lin[dd[2], q] * cin[2] + Lin[dd[3], q] * cin[3])
-        wz[q] = e[q] * z0[q] + g0m1[q] * p
+    # ---- start: the static load and creep at x[0], the same on every rail
     xb = (x[0] - x_ref) % spacing
     gres = _interp_uniform(0.0, g_res_dx, g_res[0], xb) + g_el[0]
     gres_pw = _interp_uniform(0.0, g_res_dx, g_res[1], xb)
     gres_pp = _interp_uniform(0.0, g_res_dx, g_res[2], xb)
-    psi_res = gres_pw * n0 - head * gres_pp * f0
-    w_r += gres * n0 - head * gres_pw * f0
-    res = _contact_inputs(0, 0.0, roughness, hertz, radius)
-    r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
-    d_static = (n0 / ch) ** (2.0 / 3.0)
-    zw = w_r + d_static - r
-    vw = vw0
-    omega = speed * (1.0 + gamma0) / radius
-    n_c = n0
-    f_c = f0
-    a_prev = alpha * n0 ** (1.0 / 3.0)
-    _store(out, 0, n_c, f_c, gamma0, a_prev, beta * n0 ** (1 / 3), zw, w_r,
-           0.0, r, r1, r2, kx)
-    lost = 0
-    floored = 0
-    outside = 0
-    unconverged = 0
+    psi_res = np.full(n_prof, gres_pw * n0 - head * gres_pp * f0)
+    w_r = start.w0 + gres * n0 - head * gres_pw * f0
+    for j in range(n_prof):
+        res = _contact_inputs(0, 0.0, (a_grid, r_all[j], r1_all[j],
+                                       r2_all[j]), hertz, radius)
+        r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
+        zw[j] = w_r + (n0 / ch) ** (2.0 / 3.0) - r
+        a_prev[j] = alpha * n0 ** (1.0 / 3.0)
+        _store(out[j], 0, n0, f0, gamma0, a_prev[j],
+               beta * n0 ** (1 / 3), zw[j], w_r, 0.0, r, r1, r2, kx)
+    if n_steps > 1:   # outputs of the predicted state at step 1
+        _advance(-1, 1, dofs, nw, npsi, head, modes, n_c, f_c, wz_re,
+                 wz_im, rw_z, rv_z)
     for i in range(1, n_steps):
-        # -- pass A: outputs of the predicted state at the element's DOFs
-        for j in range(4):
-            dd[j] = max(dofs[i, j], 0)
-        sw0 = sw1 = sw2 = sw3 = 0.0
-        sv0 = sv1 = sv2 = sv3 = 0.0
-        rw0 = Rw[dd[0]]
-        rw1 = Rw[dd[1]]
-        rw2 = Rw[dd[2]]
-        rw3 = Rw[dd[3]]
-        rv0 = Rv[dd[0]]
-        rv1 = Rv[dd[1]]
-        rv2 = Rv[dd[2]]
-        rv3 = Rv[dd[3]]
-        for q in range(k):
-            zr = wz[q].real
-            zi = wz[q].imag
-            a0 = rw0[q]
-            a1 = rw1[q]
-            a2 = rw2[q]
-            a3 = rw3[q]
-            b0 = rv0[q]
-            b1 = rv1[q]
-            b2 = rv2[q]
-            b3 = rv3[q]
-            sw0 += a0.real * zr - a0.imag * zi
-            sw1 += a1.real * zr - a1.imag * zi
-            sw2 += a2.real * zr - a2.imag * zi
-            sw3 += a3.real * zr - a3.imag * zi
-            sv0 += b0.real * zr - b0.imag * zi
-            sv1 += b1.real * zr - b1.imag * zi
-            sv2 += b2.real * zr - b2.imag * zi
-            sv3 += b3.real * zr - b3.imag * zi
-        rw_z = (nw[i, 0] * sw0 + nw[i, 1] * sw1 + nw[i, 2] * sw2
-                + nw[i, 3] * sw3)
-        rv_z = (npsi[i, 0] * sv0 + npsi[i, 1] * sv1 + npsi[i, 2] * sv2
-                + npsi[i, 3] * sv3)
+        # instantaneous flexibilities of the element, contracted with the
+        # shape functions, and the residual (truncated modes, quasi-static)
+        # and in-element parts, the same for every profile:
+        # w = rw_z + (g_ww + gres) N - head (g_wf + gres_pw) F
+        # psi_dot = rv_z + g_pw N - head g_pf F + d/dt(psi_res)
         g_ww = 0.0
         g_wf = 0.0
         g_pw = 0.0
@@ -378,48 +360,158 @@ def _fast_loop(path, modes, z0, roughness, hertz, wheel, start, out):
                 g_wf += nw[i, j] * Gw[el, j, l] * npsi[i, l]
                 g_pw += npsi[i, j] * Gv[el, j, l] * nw[i, l]
                 g_pf += npsi[i, j] * Gv[el, j, l] * npsi[i, l]
-        # residual (truncated modes, quasi-static) and in-element parts:
-        # w = rw_z + (g_ww + gres) N - head (g_wf + gres_pw) F
-        # psi_dot = rv_z + g_pw N - head g_pf F + d/dt(psi_res)
         xb = (x[i] - x_ref) % spacing
         gres = _interp_uniform(0.0, g_res_dx, g_res[0], xb) + g_el[i]
         gres_pw = _interp_uniform(0.0, g_res_dx, g_res[1], xb)
         gres_pp = _interp_uniform(0.0, g_res_dx, g_res[2], xb)
-        res = _contact_inputs(i, a_prev, roughness, hertz, radius)
-        r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
-        floored += res[8]
-        outside += res[9]
-        rail = _RailAtWheel(
-            w_star=rw_z, c_ww=g_ww + gres, c_wf=-head * (g_wf + gres_pw),
-            p_star=rv_z - psi_res / dt, c_pw=g_pw + gres_pw / dt,
-            c_pf=-head * (g_pf + gres_pp / dt))
-        n_c, f_c, zw, vw, omega, gam, w_r, psid, ok = _wheel_step(
-            dt, speed, zw, vw, omega, n_c, f_c, rail.w_star, rail.c_ww,
-            rail.c_wf, rail.p_star, rail.c_pw, rail.c_pf, r, ch, alpha,
-            beta, c11, wheel.shear_modulus, wheel.mu, wheel.p0, wheel.torque,
-            wheel.mass, wheel.inertia, radius, head)
-        psi_res = gres_pw * n_c - head * gres_pp * f_c
-        # -- pass B: modal input p at the end of the step; the state at the
-        #    end of this step, z = wz + G1 p, predicted on to the next one
-        for j in range(4):
-            cin[j] = (nw[i, j] * n_c - head * npsi[i, j] * f_c) \
-                if dofs[i, j] >= 0 else 0.0
-        c0 = cin[0]
-        c1 = cin[1]
-        c2 = cin[2]
-        c3 = cin[3]
-        l0 = Lin[dd[0]]
-        l1 = Lin[dd[1]]
-        l2 = Lin[dd[2]]
-        l3 = Lin[dd[3]]
-        for q in range(k):
-            p = l0[q] * c0 + l1[q] * c1 + l2[q] * c2 + l3[q] * c3
-            wz[q] = e[q] * (wz[q] + gam1[q] * p) + g0m1[q] * p
-        a_prev = _end_of_step(out, i, n_c, f_c, gam, alpha, beta, zw, w_r,
-                              head * psid, r, r1, r2, kx)
-        lost += n_c <= 0.0
-        unconverged += not ok
-    return lost, floored, outside, unconverged
+        for j in range(n_prof):
+            res = _contact_inputs(i, a_prev[j], (a_grid, r_all[j], r1_all[j],
+                                                 r2_all[j]), hertz, radius)
+            r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
+            counts[j, 1] += res[8]
+            counts[j, 2] += res[9]
+            rail = _RailAtWheel(
+                w_star=rw_z[j], c_ww=g_ww + gres,
+                c_wf=-head * (g_wf + gres_pw),
+                p_star=rv_z[j] - psi_res[j] / dt, c_pw=g_pw + gres_pw / dt,
+                c_pf=-head * (g_pf + gres_pp / dt))
+            nj, fj, zw[j], vw[j], omega[j], gam, w_rj, psid, ok = _wheel_step(
+                dt, speed, zw[j], vw[j], omega[j], n_c[j], f_c[j],
+                rail.w_star, rail.c_ww, rail.c_wf, rail.p_star, rail.c_pw,
+                rail.c_pf, r, ch, alpha, beta, c11, wheel.shear_modulus,
+                wheel.mu, wheel.p0, wheel.torque, wheel.mass, wheel.inertia,
+                radius, head)
+            n_c[j] = nj
+            f_c[j] = fj
+            psi_res[j] = gres_pw * nj - head * gres_pp * fj
+            a_prev[j] = _end_of_step(out[j], i, nj, fj, gam, alpha, beta,
+                                     zw[j], w_rj, head * psid, r, r1, r2, kx)
+            counts[j, 0] += nj <= 0.0
+            counts[j, 3] += not ok
+        if i + 1 < n_steps:
+            _advance(i, i + 1, dofs, nw, npsi, head, modes, n_c, f_c, wz_re,
+                     wz_im, rw_z, rv_z)
+
+
+@_njit
+def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
+             rw_z, rv_z):
+    """One pass over the modes: end of step ``i``, outputs at ``i_next``.
+
+    With the forces ``n_c``, ``f_c`` of step ``i`` (``i < 0``: none yet),
+    the modal input ``p = N l_N + F l_F``, the state at the end of the step
+    ``z = wz + G1 p`` and its prediction for the next step,
+    ``wz <- e z + (G0 - G1) p = e wz + h p``; then the outputs of the
+    predicted state at the wheel of step ``i_next``, ``rw_z = Re(c_w . wz)``
+    and ``rv_z = Re(c_v . wz)``.  ``l_N``, ``l_F`` (the input rows of the
+    element's DOFs, weighted with the shape functions and the rail head) and
+    ``c_w``, ``c_v`` (the output rows likewise) are formed once per block of
+    modes for all profiles, which then run over the block in turn.
+    """
+    (e_re, e_im, h_re, h_im, Rw_re, Rw_im, Rv_re, Rv_im, L_re, L_im, elem,
+     Gw, Gv, g_res, g_res_dx, spacing, x_ref) = modes
+    n_prof = wz_re.shape[0]
+    k = e_re.shape[0]
+    b = _BLOCK
+    ln_re = np.empty(b)
+    ln_im = np.empty(b)
+    lf_re = np.empty(b)
+    lf_im = np.empty(b)
+    cw_re = np.empty(b)
+    cw_im = np.empty(b)
+    cv_re = np.empty(b)
+    cv_im = np.empty(b)
+    # the shape functions (0 at a DOF that is not free)
+    d0 = d1 = d2 = d3 = 0
+    un0 = un1 = un2 = un3 = 0.0
+    uf0 = uf1 = uf2 = uf3 = 0.0
+    if i >= 0:
+        d0, d1, d2, d3 = (max(dofs[i, 0], 0), max(dofs[i, 1], 0),
+                          max(dofs[i, 2], 0), max(dofs[i, 3], 0))
+        un0, un1, un2, un3 = (_free(dofs[i, 0], nw[i, 0]),
+                              _free(dofs[i, 1], nw[i, 1]),
+                              _free(dofs[i, 2], nw[i, 2]),
+                              _free(dofs[i, 3], nw[i, 3]))
+        uf0, uf1, uf2, uf3 = (_free(dofs[i, 0], -head * npsi[i, 0]),
+                              _free(dofs[i, 1], -head * npsi[i, 1]),
+                              _free(dofs[i, 2], -head * npsi[i, 2]),
+                              _free(dofs[i, 3], -head * npsi[i, 3]))
+    m = i_next
+    o0, o1, o2, o3 = (max(dofs[m, 0], 0), max(dofs[m, 1], 0),
+                      max(dofs[m, 2], 0), max(dofs[m, 3], 0))
+    vn0, vn1, vn2, vn3 = (_free(dofs[m, 0], nw[m, 0]),
+                          _free(dofs[m, 1], nw[m, 1]),
+                          _free(dofs[m, 2], nw[m, 2]),
+                          _free(dofs[m, 3], nw[m, 3]))
+    vp0, vp1, vp2, vp3 = (_free(dofs[m, 0], npsi[m, 0]),
+                          _free(dofs[m, 1], npsi[m, 1]),
+                          _free(dofs[m, 2], npsi[m, 2]),
+                          _free(dofs[m, 3], npsi[m, 3]))
+    for j in range(n_prof):
+        rw_z[j] = 0.0
+        rv_z[j] = 0.0
+    for q0 in range(0, k, b):
+        q1 = min(q0 + b, k)
+        nb = q1 - q0
+        # row slices of the block: contiguous, indexed from 0 (vectorises)
+        lr0, lr1, lr2, lr3 = (L_re[d0, q0:q1], L_re[d1, q0:q1],
+                              L_re[d2, q0:q1], L_re[d3, q0:q1])
+        li0, li1, li2, li3 = (L_im[d0, q0:q1], L_im[d1, q0:q1],
+                              L_im[d2, q0:q1], L_im[d3, q0:q1])
+        wr0, wr1, wr2, wr3 = (Rw_re[o0, q0:q1], Rw_re[o1, q0:q1],
+                              Rw_re[o2, q0:q1], Rw_re[o3, q0:q1])
+        wi0, wi1, wi2, wi3 = (Rw_im[o0, q0:q1], Rw_im[o1, q0:q1],
+                              Rw_im[o2, q0:q1], Rw_im[o3, q0:q1])
+        vr0, vr1, vr2, vr3 = (Rv_re[o0, q0:q1], Rv_re[o1, q0:q1],
+                              Rv_re[o2, q0:q1], Rv_re[o3, q0:q1])
+        vi0, vi1, vi2, vi3 = (Rv_im[o0, q0:q1], Rv_im[o1, q0:q1],
+                              Rv_im[o2, q0:q1], Rv_im[o3, q0:q1])
+        for t in range(nb):
+            ln_re[t] = un0 * lr0[t] + un1 * lr1[t] + un2 * lr2[t] + un3 * lr3[t]
+            ln_im[t] = un0 * li0[t] + un1 * li1[t] + un2 * li2[t] + un3 * li3[t]
+            lf_re[t] = uf0 * lr0[t] + uf1 * lr1[t] + uf2 * lr2[t] + uf3 * lr3[t]
+            lf_im[t] = uf0 * li0[t] + uf1 * li1[t] + uf2 * li2[t] + uf3 * li3[t]
+            cw_re[t] = vn0 * wr0[t] + vn1 * wr1[t] + vn2 * wr2[t] + vn3 * wr3[t]
+            cw_im[t] = vn0 * wi0[t] + vn1 * wi1[t] + vn2 * wi2[t] + vn3 * wi3[t]
+            cv_re[t] = vp0 * vr0[t] + vp1 * vr1[t] + vp2 * vr2[t] + vp3 * vr3[t]
+            cv_im[t] = vp0 * vi0[t] + vp1 * vi1[t] + vp2 * vi2[t] + vp3 * vi3[t]
+        er = e_re[q0:q1]
+        ei = e_im[q0:q1]
+        hr = h_re[q0:q1]
+        hi = h_im[q0:q1]
+        for j in range(n_prof):
+            zr_j = wz_re[j, q0:q1]
+            zi_j = wz_im[j, q0:q1]
+            sw = 0.0
+            sv = 0.0
+            if i < 0:   # the start: outputs of the given state only
+                for t in range(nb):
+                    sw += cw_re[t] * zr_j[t] - cw_im[t] * zi_j[t]
+                    sv += cv_re[t] * zr_j[t] - cv_im[t] * zi_j[t]
+                rw_z[j] += sw
+                rv_z[j] += sv
+                continue
+            nj = n_c[j]
+            fj = f_c[j]
+            for t in range(nb):
+                pr = nj * ln_re[t] + fj * lf_re[t]
+                pi = nj * ln_im[t] + fj * lf_im[t]
+                zr = zr_j[t]
+                zi = zi_j[t]
+                nr = er[t] * zr - ei[t] * zi + hr[t] * pr - hi[t] * pi
+                ni = er[t] * zi + ei[t] * zr + hr[t] * pi + hi[t] * pr
+                zr_j[t] = nr
+                zi_j[t] = ni
+                sw += cw_re[t] * nr - cw_im[t] * ni
+                sv += cv_re[t] * nr - cv_im[t] * ni
+            rw_z[j] += sw
+            rv_z[j] += sv
+
+
+@_njit
+def _free(dof, value):
+    """``value`` at a free DOF (index >= 0), else 0."""
+    return value if dof >= 0 else 0.0
 
 
 @_njit

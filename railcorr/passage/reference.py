@@ -20,6 +20,8 @@ from railcorr.passage.setup import _quasi_static_start, _Setup
 
 
 def _run_reference(S: _Setup, track: Track, numerics: Numerics):
+    """The passage over the set-up's (first) profile; the outputs and counts
+    shaped as the fast solver's (one profile)."""
     model = trk.build(track)
     M, C, K = model.M, model.C, model.K
     dt = S.dt
@@ -31,7 +33,7 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
     # quasi-static start (as the fast solver), consistent acceleration
     u, v, vw0 = _quasi_static_start(S, model)
     a = spla.splu(M.tocsc()).solve(-(C @ v))
-    roughness, hertz = S.patch_roughness(), S.hertz_tables()
+    roughness, hertz = S.patch_roughness(0), S.hertz_tables()
     res = _contact_inputs(0, 0.0, roughness, hertz, S.radius)
     r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
     w_r = float(S.nw[0] @ u[S.dofs[0]]) + S.g_el[0] * S.n0
@@ -77,4 +79,5 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
                               S.head * psid, r, r1, r2, kx)
         lost += n_c <= 0
         unconverged += not ok
-    return out, (lost, floored, outside, unconverged), {"dofs": n_dof}
+    return (out[None], np.array([[lost, floored, outside, unconverged]]),
+            {"dofs": n_dof})

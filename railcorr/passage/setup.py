@@ -37,9 +37,9 @@ class _Setup:
     npsi: np.ndarray         # (n, 4) rotation shape functions
     g_el: np.ndarray         # (n,) in-element flexibility, m/N
     a_grid: np.ndarray       # semi-axes of the filter table, m
-    r_tab: np.ndarray        # (n, n_a) filtered roughness
-    r1_tab: np.ndarray       # (n, n_a) its slope
-    r2_tab: np.ndarray       # (n, n_a) its curvature
+    r_tab: np.ndarray        # (n_prof, n, n_a) filtered roughness, per
+    r1_tab: np.ndarray       # (n_prof, n, n_a) its slope       profile
+    r2_tab: np.ndarray       # (n_prof, n, n_a) its curvature
     k0: float                # curvature grid start, 1/m (log-uniform)
     dk: float
     tab_alpha: np.ndarray    # Hertz coefficients over ln(curvature_along)
@@ -61,10 +61,16 @@ class _Setup:
     f0: float                # steady creep force, N
     gamma0: float            # steady creepage
 
-    def patch_roughness(self) -> _PatchRoughness:
-        """The filtered-roughness tables, grouped for the kernel."""
-        return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab,
-                               r1=self.r1_tab, r2=self.r2_tab)
+    def patch_roughness(self, j: int | None = None) -> _PatchRoughness:
+        """The filtered-roughness tables, grouped for the kernel.
+
+        Every profile's (``j`` None: 3-D tables) or profile ``j``'s (2-D).
+        """
+        if j is None:
+            return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab,
+                                   r1=self.r1_tab, r2=self.r2_tab)
+        return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab[j],
+                               r1=self.r1_tab[j], r2=self.r2_tab[j])
 
     def hertz_tables(self) -> _HertzTables:
         """The Hertz tables and their switches, grouped for the kernel."""
@@ -94,8 +100,11 @@ def _hertz_tables(wheelset, contact, floor):
     return table.log_k0, table.log_step, alpha, beta, gamma ** -1.5, c11
 
 
-def _prepare(track, wheelset, profile, speed, contact, numerics,
+def _prepare(track, wheelset, profiles, speed, contact, numerics,
              fixed_load_x=None):
+    """The set-up of the passages over ``profiles`` (a sequence of
+    :class:`railcorr.roughness.Profile`): one wheel path, one filter table
+    per profile."""
     model = trk.build(track)
     x_start, x_end = evaluation_window(track, numerics)
     s = track.sleeper.spacing
@@ -128,14 +137,17 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
     a_static = float(co.alpha) * wheelset.static_load ** (1.0 / 3.0)
     a_grid = a_static * np.array([0.02, 0.2, 0.4, 0.55, 0.7, 0.8, 0.9, 1.0,
                                   1.1, 1.2, 1.3, 1.45, 1.6, 1.8, 2.1, 2.5])
-    rp = _taper(profile, x0, numerics.taper_bays * s)
     need_lo, need_hi = x[0] - a_grid[-1] - 2e-3, x[-1] + a_grid[-1] + 2e-3
-    if rp.x[0] > need_lo or rp.x[-1] < need_hi:
-        raise ValueError(
-            f"profile covers [{rp.x[0]:.4f}, {rp.x[-1]:.4f}] m but the "
-            f"passage needs [{need_lo:.4f}, {need_hi:.4f}] m (run-in, "
-            "evaluated bays, run-out and the patch half-length)")
-    r_tab, r1_tab, r2_tab = _filter_tables(rp, x, a_grid)
+    tabs = np.empty((3, len(profiles), x.size, a_grid.size))
+    for j, profile in enumerate(profiles):
+        rp = _taper(profile, x0, numerics.taper_bays * s)
+        if rp.x[0] > need_lo or rp.x[-1] < need_hi:
+            raise ValueError(
+                f"profile covers [{rp.x[0]:.4f}, {rp.x[-1]:.4f}] m but the "
+                f"passage needs [{need_lo:.4f}, {need_hi:.4f}] m (run-in, "
+                "evaluated bays, run-out and the patch half-length)")
+        _filter_tables(rp, x, a_grid, out=tabs[:, j])
+    r_tab, r1_tab, r2_tab = tabs
 
     k0, dk, ta, tb, tch, tc11 = _hertz_tables(wheelset, contact,
                                               numerics.curvature_floor)
@@ -169,7 +181,7 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
         n0=n0, f0=f0, gamma0=gamma0)
 
 
-def _filter_tables(profile, x, a_grid):
+def _filter_tables(profile, x, a_grid, out=None):
     """Patch-filtered roughness, slope and curvature along the wheel path.
 
     For each patch semi-axis of ``a_grid`` the filter of
@@ -184,7 +196,8 @@ def _filter_tables(profile, x, a_grid):
     Returns
     -------
     r, r1, r2 : numpy.ndarray, shape (x.size, a_grid.size)
-        Filtered roughness (m), slope (-) and curvature (1/m).
+        Filtered roughness (m), slope (-) and curvature (1/m); written into
+        ``out`` (shape (3, x.size, a_grid.size)) when given.
     """
     dx = profile.dx
     k_max = int(np.ceil(a_grid.max() / dx)) + 2
@@ -212,7 +225,11 @@ def _filter_tables(profile, x, a_grid):
     w1 = np.stack([-(3 * t**2 - 6 * t + 2) / 6, (3 * t**2 - 4 * t - 1) / 2,
                    -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6]) / dx
     w2 = np.stack([-(t - 1), 3 * t - 2, -(3 * t - 1), t]) / dx**2
-    return [np.einsum("kna,kn->na", nodes, wk[..., 0]) for wk in (w0, w1, w2)]
+    if out is None:
+        out = np.empty((3, x.size, a_grid.size))
+    for wk, o in zip((w0, w1, w2), out):
+        np.einsum("kna,kn->na", nodes, wk[..., 0], out=o)
+    return out
 
 
 @functools.lru_cache(maxsize=1024)

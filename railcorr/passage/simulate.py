@@ -60,6 +60,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -126,10 +127,61 @@ def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
     faded in over the first ``taper_bays`` of the run-in.  Loss of contact
     gives ``N = 0`` and ``F = 0`` (counted in ``diagnostics``).
     """
+    return _simulate(track, wheelset, [profile], speed_kmh, solver, contact,
+                     wear, numerics, fixed_load_x_m, validity)[0]
+
+
+def simulate_many(track: Track, wheelset: Wheelset,
+                  profiles: Sequence[rough.Profile],
+                  speed_kmh: float | None = None, contact: Contact = CONTACT,
+                  wear: Wear = WEAR, numerics: Numerics = Numerics(),
+                  fixed_load_x_m: float | None = None,
+                  validity: Validity | None = VALIDITY
+                  ) -> list[PassageResult]:
+    """The passages of one wheelset over several rails, in one compiled loop.
+
+    The passages share the track, its modes, the wheel path, the contact
+    tables, the speed and the time step; only the roughness differs (e.g.
+    the realisations of a growth step).  The fast solver advances them
+    together: per time step, one pass over the track's modes serves every
+    profile (:func:`railcorr.passage.kernel._fast_loop`).  Each result is
+    the one :func:`simulate` gives for that profile (the same arithmetic,
+    bit for bit); the wall times in each result's ``diagnostics`` are the
+    batch's, divided by the number of profiles (``batch`` says how many).
+
+    Parameters
+    ----------
+    profiles : sequence of railcorr.roughness.Profile
+        At least one.
+    track, wheelset, speed_kmh, contact, wear, numerics, fixed_load_x_m, \
+validity
+        As for :func:`simulate` (the fast solver).
+
+    Returns
+    -------
+    list of PassageResult
+        In the order of ``profiles``.
+    """
+    if isinstance(profiles, rough.Profile):
+        raise TypeError("profiles must be a sequence of railcorr.roughness."
+                        "Profile, got one Profile (use simulate)")
+    profiles = list(profiles)
+    if not profiles:
+        raise ValueError("profiles must hold at least one "
+                         "railcorr.roughness.Profile, got none")
+    return _simulate(track, wheelset, profiles, speed_kmh, "fast", contact,
+                     wear, numerics, fixed_load_x_m, validity)
+
+
+def _simulate(track, wheelset, profiles, speed_kmh, solver, contact, wear,
+              numerics, fixed_load_x_m, validity):
+    """:func:`simulate` over a list of profiles (the reference: one)."""
     checks.choice("solver", solver, ("fast", "reference"))
     checks.instance("track", track, Track)
     checks.instance("wheelset", wheelset, Wheelset)
-    checks.instance("profile", profile, rough.Profile)
+    for j, profile in enumerate(profiles):
+        checks.instance("profile" if len(profiles) == 1 else f"profiles[{j}]",
+                        profile, rough.Profile)
     checks.instance("contact", contact, Contact)
     checks.instance("wear", wear, Wear)
     checks.instance("numerics", numerics, Numerics)
@@ -150,23 +202,27 @@ def simulate(track: Track, wheelset: Wheelset, profile: rough.Profile,
     t_start = time.perf_counter()
     if fixed_load_x_m is not None:
         fixed_load_x_m = trk.build(track).position_x(float(fixed_load_x_m))
-    S = _prepare(track, wheelset, profile, speed, contact, numerics,
+    S = _prepare(track, wheelset, profiles, speed, contact, numerics,
                  fixed_load_x_m)
     t_prep = time.perf_counter()
     run = _run_fast if solver == "fast" else _run_reference
-    out, (lost, floored, outside, unconverged), info = run(S, track,
-                                                            numerics)
+    outs, counts, info = run(S, track, numerics)
     t_loop = time.perf_counter()
-    result = _finish(S, out, track, wheelset, contact, wear, numerics, solver)
-    result.diagnostics.update(
-        lost_contact_steps=int(lost), floored_curvature_steps=int(floored),
-        patch_outside_filter_table=int(outside),
-        unconverged_contact_steps=int(unconverged), steps=int(S.x.size - 1),
-        prepare_s=t_prep - t_start, loop_s=t_loop - t_prep,
-        total_s=time.perf_counter() - t_start, **info)
-    if validity is not None:
-        _warn_outside(result, validity)
-    return result
+    results = [_finish(S, out, track, wheelset, contact, wear, numerics,
+                       solver) for out in outs]
+    n = len(results)
+    total = time.perf_counter() - t_start
+    for result, (lost, floored, outside, unconverged) in zip(results, counts):
+        result.diagnostics.update(
+            lost_contact_steps=int(lost),
+            floored_curvature_steps=int(floored),
+            patch_outside_filter_table=int(outside),
+            unconverged_contact_steps=int(unconverged),
+            steps=int(S.x.size - 1), prepare_s=(t_prep - t_start) / n,
+            loop_s=(t_loop - t_prep) / n, total_s=total / n, batch=n, **info)
+        if validity is not None:
+            _warn_outside(result, validity)
+    return results
 
 
 def _warn_outside(result: PassageResult, validity: Validity):
@@ -179,7 +235,7 @@ def _warn_outside(result: PassageResult, validity: Validity):
         warnings.warn(RailcorrWarning(
             f"the passage left the model's range of validity: {counts} of "
             f"{steps} time steps (thresholds: railcorr.validity)"),
-            stacklevel=3)
+            stacklevel=4)
 
 
 def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
