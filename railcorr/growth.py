@@ -232,14 +232,65 @@ def _class_depth(args):
     the current rail ``r``, on the worn window (``m`` samples).
     """
     track, t, x, r, per_step, wide, contact, wear, m = args
-    res = psg.simulate(track, t.wheelset, rough.Profile(x=x, r=r),
-                       speed_kmh=t.speed_kmh, contact=contact, wear=wear,
-                       numerics=wide, validity=None)   # the step checks
-    diag = {k: int(v) for k, v in res.diagnostics.items()
-            if k.endswith(("_steps", "_table", "_reversals"))}
-    diag["passage_steps"] = int(res.diagnostics["steps"])
-    diag["passage_s"] = float(res.diagnostics["total_s"])   # wall time
-    return t.passages_per_year * per_step * res.wear_depth[:m], diag
+    return _batch_depths((track, t.wheelset, t.speed_kmh, x, [r],
+                          [t.passages_per_year * per_step], wide, contact,
+                          wear, m))[0]
+
+
+def _batch_key(t, numerics):
+    """Passages that can share one compiled loop (:func:`_batch_depths`).
+
+    The same wheelset, speed and numerics (hence time step and path): only
+    their rails differ.  Traffic classes drawn per passage (speed, load)
+    group on this key too.
+    """
+    return (t.wheelset, float(t.speed_kmh), numerics)
+
+
+def _batch_jobs(track, traffic, setups, per_step, contact, wear):
+    """The passages of a step, one job per :func:`_batch_key`.
+
+    Returns the jobs for :func:`_batch_depths` and, per job, the
+    (realisation, class) of each of its passages.
+    """
+    groups = {}
+    for i, s in enumerate(setups):
+        for c, tr in enumerate(traffic):
+            groups.setdefault(_batch_key(tr, s.wide), []).append((i, c))
+    jobs = []
+    for (wheelset, speed_kmh, wide), who in groups.items():
+        s0 = setups[who[0][0]]
+        if any(not np.array_equal(setups[i].x, s0.x) for i, _ in who):
+            raise RuntimeError("the realisations' rails must share one grid")
+        jobs.append((track, wheelset, speed_kmh, s0.x,
+                     [setups[i].r.copy() for i, _ in who],
+                     [traffic[c].passages_per_year * per_step for _, c in who],
+                     wide, contact, wear, s0.m))
+    return jobs, list(groups.values())
+
+
+def _batch_depths(args):
+    """Depths and diagnostics of passages over several rails (worker).
+
+    One wheelset at one speed over the rails ``rs`` (on the grid ``x``) in
+    one compiled loop (:func:`railcorr.passage.simulate_many`); each depth
+    is its ``scale`` (passages in the step) times the wear of the passage,
+    on the worn window (``m`` samples).
+    """
+    track, wheelset, speed_kmh, x, rs, scales, wide, contact, wear, m = args
+    results = psg.simulate_many(
+        track, wheelset, [rough.Profile(x=x, r=r) for r in rs],
+        speed_kmh=speed_kmh, contact=contact, wear=wear, numerics=wide,
+        validity=None)                                  # the step checks
+    parts = []
+    for scale, res in zip(scales, results):
+        diag = {k: int(v) for k, v in res.diagnostics.items()
+                if k.endswith(("_steps", "_table", "_reversals"))}
+        diag["passage_steps"] = int(res.diagnostics["steps"])
+        # wall time: the batch's share
+        diag["passage_s"] = float(res.diagnostics["total_s"])
+        parts.append((scale * res.wear_depth[:m], diag))
+    return parts
 
 
 def _sum_classes(parts, m):
@@ -480,10 +531,13 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                             seed=np.random.SeedSequence([seed + i, k]),
                             n_per_band=n_per_band).r, dtype=float)
                 per_step = 1.0 if adaptive else years / n_steps
-                jobs = [(track, tr, s.x, s.r.copy(), per_step, s.wide,
-                         contact, wear, s.m) for s in setups for tr in traffic]
-                parts = pool.map(_class_depth, jobs)
+                jobs, who = _batch_jobs(track, traffic, setups, per_step,
+                                        contact, wear)
                 nc = len(traffic)
+                parts = [None] * (len(setups) * nc)
+                for done, ic in zip(pool.map(_batch_depths, jobs), who):
+                    for part, (i, c) in zip(done, ic):
+                        parts[i * nc + c] = part
                 sums = [_sum_classes(parts[i * nc:(i + 1) * nc], s.m)
                         for i, s in enumerate(setups)]
                 broken = step_verdict([d for _, d in sums], validity)

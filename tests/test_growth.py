@@ -148,3 +148,25 @@ def test_committed_cache_reads_back_onto_exact_bands():
     assert meta["parameters"]["n_realisations"] == 7
     assert mean.index[5] == pytest.approx(10 ** -1.5, rel=1e-12)  # 31.6 mm
     assert growth.read_cached_grow("no_such_run") is None
+
+
+def test_a_step_batches_the_passages_that_share_wheelset_speed_numerics():
+    """One compiled loop per (wheelset, speed, numerics): two classes of the
+    same wheelset and speed share the realisations' job, another speed or
+    wheelset has its own; each passage keeps its class's passages."""
+    slow = dataclasses.replace(params.PASSENGER_TRAFFIC,
+                               speed=params.kmh(100.0))
+    twin = dataclasses.replace(params.PASSENGER_TRAFFIC,
+                               passages_per_year=1000)
+    traffic = [params.PASSENGER_TRAFFIC, slow, twin, params.FREIGHT_TRAFFIC]
+    setups = [growth._Setup(TRACK, growth.rough.initial_spectrum(), i, NUM,
+                            growth.rough.DEFAULT_N_PER_BAND)
+              for i in range(2)]
+    jobs, who = growth._batch_jobs(TRACK, traffic, setups, 0.5,
+                                   params.CONTACT, params.WEAR)
+    assert len(jobs) == 3
+    assert who[0] == [(0, 0), (0, 2), (1, 0), (1, 2)]
+    assert [j[2] for j in jobs] == pytest.approx([130.0, 100.0, 80.0])
+    assert jobs[0][5] == [0.5 * traffic[c].passages_per_year
+                          for _, c in who[0]]
+    np.testing.assert_array_equal(jobs[0][4][2], setups[1].r)
