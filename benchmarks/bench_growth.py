@@ -1,9 +1,12 @@
 """Benchmark of the growth scheme: ``python benchmarks/bench_growth.py``.
 
 Prints the wall time of one year of passenger traffic (7 realisations, 20
-evaluated bays, one step) run serially and through a process pool over the
-machine's cores; each worker process builds the track's complex modes once
-(a fixed cost per process, printed separately).
+evaluated bays, one step: the seven passages in one compiled loop,
+:func:`railcorr.passage.simulate_many`) run serially, as a multiple of one
+passage (target: at most 3) and split between the passages and the rest,
+and through a process pool over the machine's cores; each worker process
+builds the track's complex modes once (a fixed cost per process, printed
+separately); and the peak memory (target: < 1 GB per worker).
 
 ``--years`` instead runs the site's 22 years at full fidelity
 (:data:`railcorr.years.RUNS` ``["04_site_22yr"]``: 7 realisations x 20
@@ -16,28 +19,59 @@ re-synthesis, bookkeeping).  It takes tens of minutes: run it once.
 
 import argparse
 import os
+import resource
 import time
 
 from railcorr import growth, params, passage
 
 
+def _peak_mb():
+    """Peak resident memory of this process and of its finished children."""
+    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    return own / 1024.0, kids / 1024.0
+
+
+def _kernel_s(g):
+    """The passages' own wall time summed over a growth run's steps."""
+    return sum(d.get("passage_s", 0.0) for real in g.diagnostics
+               for d in real)
+
+
 def one_year():
+    from railcorr import roughness as rough
+
     track = params.SILENT_TRACK
     t0 = time.perf_counter()
     passage.complex_modes(track, float("inf"))
     t_modes = time.perf_counter() - t0
+    prof = rough.synthesize(rough.initial_spectrum(), length_m=track.length,
+                            seed=1)
+    wheel = params.PASSENGER_TRAFFIC.wheelset
+    speed = params.PASSENGER_TRAFFIC.speed_kmh
+    passage.simulate(track, wheel, prof, speed_kmh=speed)   # compile
+    one = min(passage.simulate(track, wheel, prof, speed_kmh=speed)
+              .diagnostics["total_s"] for _ in range(3))
     kw = dict(n_realisations=7, numerics=passage.Numerics(), progress=False)
     t0 = time.perf_counter()
-    growth.grow(track, params.PASSENGER_TRAFFIC, executor="serial", **kw)
+    g = growth.grow(track, params.PASSENGER_TRAFFIC, executor="serial", **kw)
     t_serial = time.perf_counter() - t0
+    kernel = _kernel_s(g)
     t0 = time.perf_counter()
     growth.grow(track, params.PASSENGER_TRAFFIC, executor="process", **kw)
     t_pool = time.perf_counter() - t0
+    own, kids = _peak_mb()
     print(f"track modes (once per process)          {t_modes:6.1f} s")
-    print("one year, passenger, 7 realisations:")
-    print(f"  serial (modes already built)          {t_serial:6.1f} s")
+    print(f"one passage (best of 3)                 {one:6.2f} s")
+    print("one year, passenger, 7 realisations (one batched loop):")
+    print(f"  serial (modes already built)          {t_serial:6.1f} s "
+          f"= {t_serial / one:.1f} x one passage (target <= 3 x)")
+    print(f"    passages (set-up, kernel, wear)     {kernel:6.1f} s")
+    print(f"    the rest (synthesis, spectra)       {t_serial - kernel:6.1f} s")
     print(f"  process pool, {os.cpu_count()} workers (incl. their "
           f"modes) {t_pool:6.1f} s")
+    print(f"peak memory: this process {own:.0f} MB, a worker {kids:.0f} MB "
+          "(target < 1 GB per worker)")
 
 
 def site_years():
@@ -68,6 +102,9 @@ def site_years():
           f"                 {per_worker:8.1f} s "
           f"({passages / max(n_pass, 1):.2f} s each, single-worker)")
     print(f"  the rest (modes, step choice, spectra) {wall - per_worker:8.1f} s")
+    own, kids = _peak_mb()
+    print(f"  target: 22 years <= 600 s; peak memory {own:.0f} MB here, "
+          f"{kids:.0f} MB a worker (target < 1 GB per worker)")
 
 
 def main():

@@ -55,7 +55,8 @@ def main(argv=None) -> int:
                     f"{res.numerics.dt * 1e3:g} ms"),
         ("first run (modes + compile)", f"{t_warm:.2f} s"),
         ("fast solver per passage", f"{fast:.3f} s (median of {len(times)}; "
-                                    f"time loop {statistics.median(loops):.3f} s)"),
+                                    f"time loop {statistics.median(loops):.3f} s;"
+                                    " target <= 0.2 s)"),
         ("fast: steps per second", f"{steps / fast:,.0f} "
                                    f"({1e6 * fast / steps:.1f} us per step)"),
     ]
@@ -63,8 +64,10 @@ def main(argv=None) -> int:
         ref = passage.simulate(track, wheel, prof, solver="reference")
         t_ref = ref.diagnostics["total_s"]
         rows += [("reference solver per passage", f"{t_ref:.2f} s"),
-                 ("speed-up fast / reference", f"{t_ref / fast:.1f} x")]
-    rows.append(("peak memory (process)", f"{_peak_mb():.0f} MB"))
+                 ("speed-up fast / reference", f"{t_ref / fast:.1f} x "
+                                               "(target >= 35 x)")]
+    rows.append(("peak memory (process)", f"{_peak_mb():.0f} MB "
+                                          "(target < 1 GB)"))
     width = max(len(k) for k, _ in rows)
     for k, v in rows:
         print(f"{k:<{width}}  {v}")
