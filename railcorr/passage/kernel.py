@@ -471,8 +471,10 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
             ln_im[t] = un0 * li0[t] + un1 * li1[t] + un2 * li2[t] + un3 * li3[t]
             lf_re[t] = uf0 * lr0[t] + uf1 * lr1[t] + uf2 * lr2[t] + uf3 * lr3[t]
             lf_im[t] = uf0 * li0[t] + uf1 * li1[t] + uf2 * li2[t] + uf3 * li3[t]
+        for t in range(nb):      # (few streams per loop: they prefetch)
             cw_re[t] = vn0 * wr0[t] + vn1 * wr1[t] + vn2 * wr2[t] + vn3 * wr3[t]
             cw_im[t] = vn0 * wi0[t] + vn1 * wi1[t] + vn2 * wi2[t] + vn3 * wi3[t]
+        for t in range(nb):
             cv_re[t] = vp0 * vr0[t] + vp1 * vr1[t] + vp2 * vr2[t] + vp3 * vr3[t]
             cv_im[t] = vp0 * vi0[t] + vp1 * vi1[t] + vp2 * vi2[t] + vp3 * vi3[t]
         er = e_re[q0:q1]
