@@ -14,6 +14,11 @@ and the spectrum after each step is the energy average of the realisations'
 band levels over the evaluated bays.  One step of a year is the paper's
 first approach, ``n_steps`` steps with intermediate profiles its second.
 
+A traffic class with a :class:`railcorr.params.TrafficScatter` passes as
+K drawn passages per realisation in every step (:mod:`railcorr.traffic`:
+the draws, shared by the realisations), and the step takes off the class's
+passages times their mean wear.
+
 Realisations are independent and run through a
 :class:`concurrent.futures.Executor` (default: a process pool over the
 machine's cores; any executor with ``submit`` works, e.g. a
@@ -42,16 +47,18 @@ import pandas as pd
 from railcorr import checks
 from railcorr import passage as psg
 from railcorr import roughness as rough
+from railcorr import traffic as trf
 from railcorr import wear as wr
 from railcorr.cache import (RESULTS_DIR, cached_table, parameter_hash,
                             plain, read_table, write_pair)
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
-from railcorr.validity import (DIAGNOSTIC_KEYS, VALIDITY, RailcorrWarning,
-                               Validity, check_levels, step_verdict)
+from railcorr.validity import (DIAGNOSTIC_KEYS, ENVELOPE_KEYS, VALIDITY,
+                               RailcorrWarning, Validity, check_levels,
+                               step_verdict)
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
            "cached_table", "cached_grow", "read_cached_grow",
-           "read_cached_steps", "energy_mean", "step_table", "SCHEMES",
+           "read_cached_steps", "read_cached_draws", "run_record", "energy_mean", "step_table", "SCHEMES",
            "MAX_STEP_DB", "MAX_YEARS", "RESULTS_DIR", "check_schedule",
            "check_run", "realisation_jobs", "run_jobs", "growth_versus_scale",
            "wear_coefficient_for_growth"]
@@ -99,6 +106,11 @@ class GrowthResult:
         One row per step (:func:`step_table`): time, passages, whether it
         is a reported step, the largest change of the mean spectrum in dB
         and the largest diagnostic counts over the realisations.
+    draws : pandas.DataFrame
+        The passages every step simulated (the same for all realisations,
+        :func:`railcorr.traffic.draws`): index (``step``, ``class``,
+        ``passage``), columns speed (km/h), axle load (N), traction per
+        wheel (N), wheel radius (m) and weight (1/K).
     """
 
     spectra: pd.DataFrame
@@ -112,6 +124,7 @@ class GrowthResult:
     record: dict = field(default_factory=dict)
     validity: dict = field(default_factory=dict)
     steps: pd.DataFrame | None = None
+    draws: pd.DataFrame | None = None
 
     def reported(self) -> pd.DataFrame:
         """The mean spectra at the reported steps, columns = years."""
@@ -226,37 +239,66 @@ class _Setup:
 
 
 def _class_depth(args):
-    """One traffic class's depth over a step and its diagnostics (worker).
+    """One simulated passage's share of its class's depth (worker).
 
-    ``passages_per_year * per_step * wear_depth`` of one driven passage over
-    the current rail ``r``, on the worn window (``m`` samples).
+    ``passages_per_year * per_step * weight * wear_depth`` of one driven
+    passage over the current rail ``r``, on the worn window (``m``
+    samples); ``draw`` is the passage's plain values
+    (:data:`railcorr.traffic.DRAW_COLUMNS` and the weight 1/K, from
+    :func:`railcorr.traffic.draws`), so that the K passages of a class sum
+    to its passages in the step times their mean wear.
     """
-    track, t, x, r, per_step, wide, contact, wear, m = args
-    return _batch_depths((track, t.wheelset, t.speed_kmh, x, [r],
-                          [t.passages_per_year * per_step], wide, contact,
-                          wear, m))[0]
+    track, t, x, r, per_step, wide, contact, wear, m, draw = args
+    speed_kmh, load, traction, radius, weight = draw
+    wheelset = trf.passage_wheelset(t.wheelset, load, traction, radius)
+    return _batch_depths((track, wheelset, speed_kmh, x, [r],
+                          [t.passages_per_year * per_step * weight], wide,
+                          contact, wear, m))[0]
 
 
-def _batch_key(t, numerics):
+def _drawn(traffic, table):
+    """The drawn passages of ``table`` (:func:`railcorr.traffic.draws`):
+    (class, plain values) per row."""
+    return [(traffic[c], tuple(float(v) for v in row))
+            for (c, _), row in zip(table.index, table.to_numpy())]
+
+
+def _passage_jobs(track, traffic, table, s, per_step, contact, wear):
+    """One realisation's worker jobs of a step: one per drawn passage."""
+    return [(track, t, s.x, s.r.copy(), per_step, s.wide, contact, wear, s.m,
+             draw) for t, draw in _drawn(traffic, table)]
+
+
+def _batch_key(wheelset, speed_kmh, numerics):
     """Passages that can share one compiled loop (:func:`_batch_depths`).
 
     The same wheelset, speed and numerics (hence time step and path): only
-    their rails differ.  Traffic classes drawn per passage (speed, load)
-    group on this key too.
+    their rails differ.  A drawn passage (traffic scatter) has its own
+    wheelset and speed: the realisations of a step share it, so it is
+    batched over them.
     """
-    return (t.wheelset, float(t.speed_kmh), numerics)
+    return (wheelset, float(speed_kmh), numerics)
 
 
-def _batch_jobs(track, traffic, setups, per_step, contact, wear):
+def _batch_jobs(track, traffic, table, setups, per_step, contact, wear):
     """The passages of a step, one job per :func:`_batch_key`.
 
-    Returns the jobs for :func:`_batch_depths` and, per job, the
-    (realisation, class) of each of its passages.
+    ``table`` is the step's drawn passages (:func:`railcorr.traffic.draws`,
+    shared by the realisations ``setups``).  Returns the jobs for
+    :func:`_batch_depths` and, per job, the (realisation, drawn passage) of
+    each of its passages (the passage's row in ``table``).
     """
-    groups = {}
+    draws = _drawn(traffic, table)
+    groups, scales = {}, {}
     for i, s in enumerate(setups):
-        for c, tr in enumerate(traffic):
-            groups.setdefault(_batch_key(tr, s.wide), []).append((i, c))
+        for j, (t, (speed_kmh, load, traction, radius, weight)) in \
+                enumerate(draws):
+            wheelset = trf.passage_wheelset(t.wheelset, load, traction,
+                                            radius)
+            key = _batch_key(wheelset, speed_kmh, s.wide)
+            groups.setdefault(key, []).append((i, j))
+            # as _class_depth: passages in the step times the drawn weight
+            scales[i, j] = t.passages_per_year * per_step * weight
     jobs = []
     for (wheelset, speed_kmh, wide), who in groups.items():
         s0 = setups[who[0][0]]
@@ -264,8 +306,7 @@ def _batch_jobs(track, traffic, setups, per_step, contact, wear):
             raise RuntimeError("the realisations' rails must share one grid")
         jobs.append((track, wheelset, speed_kmh, s0.x,
                      [setups[i].r.copy() for i, _ in who],
-                     [traffic[c].passages_per_year * per_step for _, c in who],
-                     wide, contact, wear, s0.m))
+                     [scales[ij] for ij in who], wide, contact, wear, s0.m))
     return jobs, list(groups.values())
 
 
@@ -274,8 +315,9 @@ def _batch_depths(args):
 
     One wheelset at one speed over the rails ``rs`` (on the grid ``x``) in
     one compiled loop (:func:`railcorr.passage.simulate_many`); each depth
-    is its ``scale`` (passages in the step) times the wear of the passage,
-    on the worn window (``m`` samples).
+    is its ``scale`` (passages in the step, times the drawn passage's
+    weight) times the wear of the passage, on the worn window (``m``
+    samples).
     """
     track, wheelset, speed_kmh, x, rs, scales, wide, contact, wear, m = args
     results = psg.simulate_many(
@@ -294,7 +336,7 @@ def _batch_depths(args):
 
 
 def _sum_classes(parts, m):
-    """The step's depth (classes summed in traffic order) and diagnostics."""
+    """The step's depth (passages summed in traffic order) and diagnostics."""
     depth = np.zeros(m)
     step_diag = {}
     for d, diag in parts:
@@ -321,14 +363,15 @@ def _one_realisation(args):
     step-synchronously.
     """
     (track, traffic, spectrum, seed, n_steps, years, numerics, contact,
-     wear, n_per_band, lam_min, lam_max) = args
+     wear, n_per_band, lam_min, lam_max, run_seed) = args
     s = _Setup(track, spectrum, seed, numerics, n_per_band)
     levels = [s.levels(lam_min, lam_max)]
     profiles, wears, diags = [s.window()], [], []
     per_step = years / n_steps
-    for _ in range(n_steps):
-        parts = [_class_depth((track, t, s.x, s.r.copy(), per_step, s.wide,
-                               contact, wear, s.m)) for t in traffic]
+    for k in range(n_steps):
+        table = trf.draws(traffic, run_seed, k + 1)
+        parts = [_class_depth(job) for job in _passage_jobs(
+            track, traffic, table, s, per_step, contact, wear)]
         depth, step_diag = _sum_classes(parts, s.m)
         depth = _resist(depth, s, wear)
         s.r[s.j0:s.j0 + s.m] -= depth * s.fade
@@ -382,7 +425,13 @@ def grow(track: Track, traffic, initial: pd.Series | None = None,
     track : railcorr.params.Track
     traffic : Traffic or sequence of Traffic
         Wheelset, speed and driven passages per year of each traffic class
-        (mixed traffic: every class passes in every step).
+        (mixed traffic: every class passes in every step).  A class with
+        a :class:`railcorr.params.TrafficScatter` simulates K passages per
+        realisation in every Euler update, drawn anew in each update
+        (:func:`railcorr.traffic.draws`, seeded from ``seed``, the update
+        and the class; the same for every realisation), and takes off its
+        passages in the update times their mean wear; the trial halvings
+        of an adaptive update reuse its passages.
     initial : pandas.Series, optional
         Initial spectrum; default :func:`railcorr.roughness.initial_spectrum`.
     n_realisations : int
@@ -472,16 +521,54 @@ def _open_executor(executor, tracks, numerics, n_jobs=None):
     """
     if executor == "process":
         # a forked worker inherits the parent's cached track modes
-        for trk_ in tracks:
-            psg.complex_modes(trk_, numerics.f_max_hz
-                              if numerics.f_max_hz is not None else np.inf)
+        _track_modes(tracks, numerics)
         n = os.cpu_count() or 1
         pool = cf.ProcessPoolExecutor(
             max_workers=n if n_jobs is None else min(n_jobs, n))
         return pool, pool
     if executor in (None, "serial"):
         return _Serial(), None
-    return executor, None
+    return _Shipping(executor, tracks, numerics), None
+
+
+def _track_modes(tracks, numerics):
+    """The complex modes of ``tracks`` built here: ((key, modes), ...)."""
+    f_max = numerics.f_max_hz if numerics.f_max_hz is not None else np.inf
+    keys = [(t, f_max, numerics.eigen_method) for t in tracks]
+    return [(key, psg.complex_modes(*key)) for key in keys]
+
+
+class _Shipping:
+    """A caller's executor, with the parent's track modes sent to its workers.
+
+    A worker that recomputes the modes (its own process, not forked from
+    this one) can get them different in the last bits: a dask worker runs
+    its BLAS on one thread (``distributed.nanny.pre-spawn-environ``), and
+    ``scipy.linalg.eig`` rounds differently then, which moved a growth
+    spectrum by 6e-10 dB.  So every job carries the modes computed here
+    (a dask client scatters them to every worker once) and the worker uses
+    them as they are (:func:`railcorr.passage.modes.install`).
+    """
+
+    def __init__(self, executor, tracks, numerics):
+        self.executor = executor
+        self.payload = _track_modes(tracks, numerics)
+        client = getattr(executor, "_client", None)   # distributed's executor
+        if self.payload and callable(getattr(client, "scatter", None)):
+            self.payload = client.scatter(self.payload, broadcast=True)
+
+    def submit(self, fn, *args, **kwargs):
+        return self.executor.submit(_with_modes, self.payload, fn, *args,
+                                    **kwargs)
+
+
+def _with_modes(payload, fn, *args, **kwargs):
+    """Install the shipped track modes, then run ``fn`` (in a worker)."""
+    from railcorr.passage import modes
+
+    for key, cm in payload:
+        modes.install(key, cm)
+    return fn(*args, **kwargs)
 
 
 class _Pool:
@@ -510,7 +597,7 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
     profiles = [[s.window()] for s in setups]
     wears = [[] for _ in setups]
     diags = [[] for _ in setups]
-    times, reported, changes = [0.0], [True], [0.0]
+    times, reported, changes, drawn = [0.0], [True], [0.0], []
     synth_input = spectrum.copy()
     report = np.linspace(0.0, years, n_steps + 1)
     verdict = {"valid": True, "left_at_years": None, "left_at_step": None,
@@ -531,13 +618,17 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                             seed=np.random.SeedSequence([seed + i, k]),
                             n_per_band=n_per_band).r, dtype=float)
                 per_step = 1.0 if adaptive else years / n_steps
-                jobs, who = _batch_jobs(track, traffic, setups, per_step,
-                                        contact, wear)
-                nc = len(traffic)
+                # the passages of this Euler update, shared by the
+                # realisations (new draws in every update); those of one
+                # wheelset and speed run together (one job)
+                table = trf.draws(traffic, seed, k + 1)
+                jobs, who = _batch_jobs(track, traffic, table, setups,
+                                        per_step, contact, wear)
+                nc = len(table)
                 parts = [None] * (len(setups) * nc)
-                for done, ic in zip(pool.map(_batch_depths, jobs), who):
-                    for part, (i, c) in zip(done, ic):
-                        parts[i * nc + c] = part
+                for done, ij in zip(pool.map(_batch_depths, jobs), who):
+                    for part, (i, j) in zip(done, ij):
+                        parts[i * nc + j] = part
                 sums = [_sum_classes(parts[i * nc:(i + 1) * nc], s.m)
                         for i, s in enumerate(setups)]
                 broken = step_verdict([d for _, d in sums], validity)
@@ -599,6 +690,7 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                 t = (float(target) if not adaptive
                      or abs(target - (t + dt)) < 1e-9 * years else t + dt)
                 k += 1
+                drawn.append(table)
                 times.append(float(t))
                 reported.append(bool(np.any(np.isclose(t, report[1:],
                                                        rtol=0, atol=1e-9 * years))))
@@ -614,8 +706,20 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
             if k > 0:
                 profiles[i].append(s.window())
     per_real = [pd.concat(lv, axis=1, keys=range(len(lv))) for lv in levels]
-    return _assemble(per_real, profiles, wears, diags, times, reported,
-                     changes, traffic, verdict, record, validity)
+    res = _assemble(per_real, profiles, wears, diags, times, reported,
+                    changes, traffic, verdict, record, validity)
+    res.draws = draw_table(drawn)
+    return res
+
+
+def draw_table(drawn) -> pd.DataFrame:
+    """The draws of the steps 1, 2, ... as one table, index (step, class,
+    passage)."""
+    if not drawn:
+        cols = list(trf.DRAW_COLUMNS) + ["weight"]
+        return pd.DataFrame(columns=cols, index=pd.MultiIndex.from_tuples(
+            [], names=["step", "class", "passage"]), dtype=float)
+    return pd.concat(drawn, keys=range(1, len(drawn) + 1), names=["step"])
 
 
 class _Stop(Exception):
@@ -627,8 +731,8 @@ def realisation_jobs(track, traffic, spectrum, n_realisations, n_steps,
                      lambda_min_m, lambda_max_m):
     """One job per realisation (seed ``seed + i``) for the executor."""
     return [(track, traffic, spectrum, seed + i, int(n_steps), float(years),
-             numerics, contact, wear, n_per_band, lambda_min_m, lambda_max_m)
-            for i in range(int(n_realisations))]
+             numerics, contact, wear, n_per_band, lambda_min_m, lambda_max_m,
+             seed) for i in range(int(n_realisations))]
 
 
 def run_jobs(jobs, executor="process", progress=True, tracks=(),
@@ -715,6 +819,9 @@ def step_table(years, per_year, reported, changes, diags) -> pd.DataFrame:
                         "max_change_db": np.asarray(changes, dtype=float)},
                        index=pd.Index(range(len(years)), name="step"))
     keys = ("passage_steps",) + DIAGNOSTIC_KEYS
+    # the envelope geometry's counts, where its passages made them
+    keys += tuple(k for k in ENVELOPE_KEYS
+                  if any(k in dk for d in diags for dk in d))
     for key in keys:
         col = [0] + [max(int(d[k - 1].get(key, 0)) for d in diags)
                      for k in range(1, len(years))]
@@ -756,6 +863,29 @@ def parameter_record(track, traffic, spectrum, n_realisations, n_steps,
     return rec
 
 
+def run_record(track: Track, traffic, **kwargs) -> tuple[dict, dict]:
+    """The parameter record of ``grow(track, traffic, **kwargs)``.
+
+    Returns the record and the bound arguments (``grow``'s defaults
+    applied).
+    """
+    # the run's inputs as grow() will see them (its own defaults)
+    a = inspect.signature(grow).bind(track, traffic, **kwargs)
+    a.apply_defaults()
+    a = a.arguments
+    traffic = check_schedule(traffic, a["n_realisations"], a["n_steps"],
+                             a["years"])
+    record = parameter_record(
+        track, traffic,
+        rough.initial_spectrum() if a["initial"] is None else a["initial"],
+        a["n_realisations"], a["n_steps"], a["years"], a["seed"],
+        a["numerics"], a["contact"], a["wear"], a["n_per_band"],
+        a["lambda_min_m"], a["lambda_max_m"], scheme=a["scheme"],
+        adaptive=a["adaptive"], max_step_db=a["max_step_db"],
+        validity=a["validity"])
+    return record, a
+
+
 def cached_grow(name: str, track: Track, traffic, directory=None,
                 **kwargs) -> tuple[pd.DataFrame, pd.DataFrame, dict, bool]:
     """:func:`grow`, its spectra cached under ``data/results/``.
@@ -766,7 +896,9 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     pair ``name.steps.csv`` / ``name.steps.json``, the run's
     :func:`step_table` (time of every step, passages, change, diagnostics;
     read with :func:`read_cached_steps`) under the same record, written
-    first.  A cache is used only when the hash of the requested parameters
+    first; with traffic scatter also ``name.draws.csv`` / ``.json``, every
+    simulated passage's speed, load, traction and radius
+    (:func:`read_cached_draws`).  A cache is used only when the hash of the requested parameters
     equals the stored one and the CSV is the one the sidecar describes;
     otherwise the run is recomputed and the pairs rewritten
     (:func:`railcorr.cache.cached_table`).  A run that left the range of
@@ -780,26 +912,19 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     reused : bool
         True when the cache was valid.
     """
-    # the run's inputs as grow() will see them (its own defaults)
-    a = inspect.signature(grow).bind(track, traffic, **kwargs)
-    a.apply_defaults()
-    a = a.arguments
-    traffic = check_schedule(traffic, a["n_realisations"], a["n_steps"], a["years"])
-    record = parameter_record(
-        track, traffic,
-        rough.initial_spectrum() if a["initial"] is None else a["initial"],
-        a["n_realisations"], a["n_steps"], a["years"], a["seed"],
-        a["numerics"], a["contact"], a["wear"], a["n_per_band"],
-        a["lambda_min_m"], a["lambda_max_m"], scheme=a["scheme"],
-        adaptive=a["adaptive"], max_step_db=a["max_step_db"],
-        validity=a["validity"])
+    record, a = run_record(track, traffic, **kwargs)
+    traffic = check_schedule(traffic, a["n_realisations"], a["n_steps"],
+                             a["years"])
 
     def compute():
         res = grow(track, traffic, **kwargs)
         check_levels(res.spectra.to_numpy(), a["validity"], name)
-        # the step table first: the spectra's sidecar, written last,
-        # completes the cache
+        # the step table (and the traffic draws) first: the spectra's
+        # sidecar, written last, completes the cache
         write_pair(f"{name}.steps", record, res.steps, directory)
+        if any(t.scatter is not None for t in traffic):
+            write_pair(f"{name}.draws", record,
+                       res.draws.reset_index(), directory)
         table = pd.concat([res.spectra.add_prefix("mean_step_"),
                            res.spread.add_prefix("spread_step_")], axis=1)
         table.index.name = "wavelength_m"
@@ -808,6 +933,25 @@ def cached_grow(name: str, track: Track, traffic, directory=None,
     table, meta, reused = cached_table(name, record, compute, directory)
     mean, spread = _split(table)
     return mean, spread, meta, reused
+
+
+def read_cached_draws(name: str, directory=None) -> pd.DataFrame | None:
+    """The traffic draws of a cached growth run with scatter.
+
+    Each simulated passage's speed (km/h), axle load (N), traction per
+    wheel (N), wheel radius (m) and weight, index (``step``, ``class``,
+    ``passage``) as :attr:`GrowthResult.draws`; ``None`` for a run
+    without scatter or when absent.
+
+    Raises
+    ------
+    railcorr.cache.CacheError
+        When the table does not prove its contents.
+    """
+    got = read_table(f"{name}.draws", directory)
+    if got is None:
+        return None
+    return got[0].set_index(["step", "class", "passage"])
 
 
 def read_cached_steps(name: str, directory=None) -> pd.DataFrame | None:

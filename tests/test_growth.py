@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from railcorr import growth, params, passage
+from railcorr import traffic as trf
 
 TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
 NUM = passage.Numerics(evaluated_bays=4)
@@ -162,7 +163,8 @@ def test_a_step_batches_the_passages_that_share_wheelset_speed_numerics():
     setups = [growth._Setup(TRACK, growth.rough.initial_spectrum(), i, NUM,
                             growth.rough.DEFAULT_N_PER_BAND)
               for i in range(2)]
-    jobs, who = growth._batch_jobs(TRACK, traffic, setups, 0.5,
+    table = trf.draws(traffic, 0, 1)              # no scatter: nominal
+    jobs, who = growth._batch_jobs(TRACK, traffic, table, setups, 0.5,
                                    params.CONTACT, params.WEAR)
     assert len(jobs) == 3
     assert who[0] == [(0, 0), (0, 2), (1, 0), (1, 2)]

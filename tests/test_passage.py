@@ -328,6 +328,28 @@ def test_passages_in_one_loop_equal_single_passages(rough_runs):
     assert not np.array_equal(many[1].wear_depth, many[2].wear_depth)
 
 
+@pytest.mark.parametrize("options", [
+    dict(hertz_law="linear", contact_tension=True, wear_products="linear",
+         eigen_method="refined"),
+    dict(contact_geometry="envelope", wear_spreading="carter")])
+def test_passages_in_one_loop_equal_single_passages_with_switches(options):
+    """simulate_many = simulate per rail with the contact law, tension,
+    wear and geometry switches and the refined modes (docs/model.md §9)."""
+    num = dataclasses.replace(SHORT, **options)
+    profs = [_rough(TRACK, scale=3.0), _rough(TRACK, seed=5)]
+    many = passage.simulate_many(TRACK, WHEEL, profs, numerics=num)
+    for prof, res in zip(profs, many):
+        one = passage.simulate(TRACK, WHEEL, prof, numerics=num)
+        for name in ("normal_force", "creep_force", "wear_depth"):
+            np.testing.assert_array_equal(getattr(res, name),
+                                          getattr(one, name))
+        counts = [k for k in one.diagnostics
+                  if k.endswith(("_steps", "_table", "_reversals"))]
+        assert {k: res.diagnostics[k] for k in counts} == {
+            k: one.diagnostics[k] for k in counts}
+    assert not np.array_equal(many[0].wear_depth, many[1].wear_depth)
+
+
 def test_passages_in_one_loop_refuse_bad_profiles():
     with pytest.raises(TypeError, match="profiles"):
         passage.simulate_many(TRACK, WHEEL, _smooth(TRACK), numerics=SHORT)

@@ -7,7 +7,6 @@ at once.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -15,20 +14,29 @@ import numpy as np
 from railcorr import track as trk
 from railcorr.params import Track
 from railcorr.passage.kernel import _fast_loop, _Path, _Start, _TrackModes
-from railcorr.passage.modes import _element_tables, _modes, complex_modes
+from railcorr.passage.modes import _element_tables, complex_modes
 from railcorr.passage.settings import Numerics
 from railcorr.passage.setup import _quasi_static_start, _Setup
 
 
-@functools.lru_cache(maxsize=8)
-def _mode_rows(track: Track, f_max_hz: float):
-    """The output and input rows of the complex modes, real and imaginary
-    parts apart (contiguous, for the kernel), cached like the modes."""
-    cm = complex_modes(track, f_max_hz)
+_ROWS: dict = {}  # (track, f_max_hz, method) -> (modes, their rows)
+
+
+def _mode_rows(key, cm):
+    """The output and input rows of the complex modes ``cm`` of ``key =
+    (track, f_max_hz, method)``, real and imaginary parts apart
+    (contiguous, for the kernel), kept while ``key`` has these modes (modes
+    shipped by :func:`railcorr.passage.modes.install` replace them)."""
+    hit = _ROWS.get(key)
+    if hit is not None and hit[0] is cm:
+        return hit[1]
     rows = []
     for a in (cm.Rw_weighted, cm.Rv_weighted, cm.Lin):
         rows += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
-    return tuple(rows)
+    if len(_ROWS) >= 8:
+        _ROWS.pop(next(iter(_ROWS)))
+    _ROWS[key] = (cm, tuple(rows))
+    return _ROWS[key][1]
 
 
 def _step_weights(lam, dt):
@@ -74,13 +82,10 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     info : dict
     """
     f_max = numerics.f_max_hz if numerics.f_max_hz is not None else math.inf
-    cm = complex_modes(track, f_max)
+    cm = complex_modes(track, f_max, numerics.eigen_method)
     model = trk.build(track)
     u0, v0, vw0 = _quasi_static_start(S, model)
-    md = _modes(track, f_max)
-    mu0 = md.shapes.T @ (model.M @ u0)
-    mv0 = md.shapes.T @ (model.M @ v0)
-    z0 = cm.Vinv @ np.concatenate([mu0, mv0])
+    z0 = cm.start(model, u0, v0)
     e, g0m1, h = _step_weights(cm.lam, S.dt)
     # the state predicted for step 1 from z0 under the static load and creep
     # at x[0], and the modal rail displacement under the wheel there
@@ -94,7 +99,8 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     elem, Gw, Gv = _element_runs(S, cm)
     path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs, nw=S.nw,
                  npsi=S.npsi, g_el=S.g_el)
-    Rw_re, Rw_im, Rv_re, Rv_im, L_re, L_im = _mode_rows(track, f_max)
+    Rw_re, Rw_im, Rv_re, Rv_im, L_re, L_im = _mode_rows(
+        (track, f_max, numerics.eigen_method), cm)
     modes = _TrackModes(
         e_re=np.ascontiguousarray(e.real), e_im=np.ascontiguousarray(e.imag),
         h_re=np.ascontiguousarray(h.real), h_im=np.ascontiguousarray(h.imag),

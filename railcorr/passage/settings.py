@@ -10,7 +10,7 @@ that keeps the wear spectrum of Fig. 4(a) accurate at any speed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -19,6 +19,10 @@ from railcorr import contact as hz
 from railcorr import wear as wr
 from railcorr.params import (CONTACT, Contact, Track, Wheelset, kmh,
                              to_kmh)
+
+
+#: The contact geometries of :attr:`Numerics.contact_geometry`.
+CONTACT_GEOMETRIES = ("linearised", "envelope")
 
 
 @dataclass(frozen=True)
@@ -87,6 +91,55 @@ class Numerics:
         Floor of ``(1/R - r'') R``, where a trough is sharper than the wheel.
     wear_dx : float, m
         Spacing of the wear grid (the paper's 0.5 mm).
+    hertz_law : {"hertz", "linear"}
+        Normal contact law: Hertz ``N = C_H d^(3/2)`` (default, the paper)
+        or, to switch that nonlinearity off, its tangent at the static
+        load (docs/model.md §6, level dependence).
+    contact_tension : bool
+        Let the contact carry tension (off: the paper, ``N = 0`` and
+        ``F = 0`` when the wheel leaves the rail).  On, the normal law
+        continues below zero approach (Hertz: ``-C_H |d|^(3/2)``; linear:
+        its straight line) and the creep law is continued as an odd
+        function of ``N``; the lost-contact count still counts the steps
+        with ``N <= 0``.  A diagnostic switch, not a physical model.
+    wear_products : {"full", "linear"}
+        Eq. (8) as it stands (default) or linearised about the steady
+        state: ``D0 (1 + dF/F0 + dgamma/gamma0 - db/b0 - dv_c/v_c0)``, so
+        that the products of fluctuations (``F gamma``, the patch terms)
+        are left out.
+    wear_spreading : {"centre", "carter", "uniform"}
+        Where the wear of one instant goes along the rail
+        (:func:`railcorr.wear.spread`): at the wear centre, after the
+        paper's 0.2 ms mean (default, the paper); or over the patch
+        ``[-a, a]`` about the contact point, with the frictional-power
+        density of Carter's solution or uniformly, from the instantaneous
+        wear (the spreading integrates what the 0.2 ms mean approximates;
+        ``wear_offset`` then plays no part: the spreading carries its own
+        centroid).
+    eigen_method : {"dense", "refined"}
+        How the fast solver finds the complex modes of the track
+        (:func:`railcorr.passage.complex_modes`): ``"dense"`` (default) the
+        reduced first-order problem by ``scipy.linalg.eig``; ``"refined"``
+        the damped modes refined from the undamped ones on the banded FE
+        matrices (all modes only; the complex modes of a new 50-bay track
+        12-15x faster, the same modes to round-off: docs/model.md
+        Sect. 9.1).
+
+    contact_geometry : {"linearised", "envelope"}
+        Where the wheel touches a rough rail (docs/model.md §9, "Contact
+        geometry at high roughness").  ``"linearised"`` (default, the
+        paper's first-order rule): the roughness, slope and curvature of
+        the filtered profile at the wheel centre ``x``, the wear at
+        ``x + R r'(x)``; where the profile is curved more sharply than
+        the wheel the wear-position map folds and the curvature is
+        floored.  ``"envelope"``: the exact geometry of a rigid wheel
+        rolled over the filtered profile
+        (:func:`railcorr.passage.envelope.rolling_envelope`): the wheel
+        rides on the envelope, the patch and the wear are at the contact
+        point, which jumps across the troughs the wheel bridges (their
+        rail gets no wear; ``bridged_rail_steps`` counts it).  Needs
+        ``contact_shift`` on.  Left out of parameter records at its
+        default, so that the caches made before it keep their hashes.
     """
 
     dt: float = 1e-5
@@ -105,6 +158,19 @@ class Numerics:
     averaging_window: float = wr.AVERAGING_WINDOW
     curvature_floor: float = 0.05
     wear_dx: float = 0.5e-3
+    # added after the first caches: left out of parameter records at the
+    # defaults (the paper's rules), so that every cache hash is unchanged
+    hertz_law: str = field(default="hertz", metadata={"omit_default": True})
+    contact_tension: bool = field(default=False,
+                                  metadata={"omit_default": True})
+    wear_products: str = field(default="full",
+                               metadata={"omit_default": True})
+    wear_spreading: str = field(default="centre",
+                                metadata={"omit_default": True})
+    eigen_method: str = field(default="dense",
+                              metadata={"omit_default": True})
+    contact_geometry: str = field(default="linearised",
+                                  metadata={"omit_default": True})
 
     def __post_init__(self):
         def put(name, value):
@@ -129,13 +195,30 @@ class Numerics:
                 1e7, lo_open=True, unit="Hz"))
         for name in ("enrich_elements", "rail_surface_velocity",
                      "contact_shift", "roughness_curvature",
-                     "curvature_in_stiffness", "contact_speed"):
+                     "curvature_in_stiffness", "contact_speed",
+                     "contact_tension"):
             put(name, checks.flag(f"Numerics.{name}", getattr(self, name)))
+        checks.choice("Numerics.hertz_law", self.hertz_law,
+                      ("hertz", "linear"))
+        checks.choice("Numerics.wear_products", self.wear_products,
+                      ("full", "linear"))
+        checks.choice("Numerics.wear_spreading", self.wear_spreading,
+                      wr.SPREADINGS)
+        checks.choice("Numerics.eigen_method", self.eigen_method,
+                      ("dense", "refined"))
         if not isinstance(self.wear_offset, str):
             put("wear_offset", checks.number(
                 "Numerics.wear_offset ('carter', 'none' or a fraction of a)",
                 self.wear_offset, -1, 1))
         wr.wear_offset(self.wear_offset, np.zeros(1), np.zeros(1), np.ones(1), 1.0)
+        checks.choice("Numerics.contact_geometry", self.contact_geometry,
+                      CONTACT_GEOMETRIES)
+        if self.contact_geometry == "envelope" and not self.contact_shift:
+            raise ValueError(
+                "Numerics.contact_shift = False with contact_geometry = "
+                "'envelope': the envelope puts the patch and the wear at the "
+                "contact point by construction; allowed: contact_shift = "
+                "True, or contact_geometry = 'linearised'")
 
 
 def evaluation_window(track: Track, numerics: Numerics = Numerics()):

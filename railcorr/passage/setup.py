@@ -21,6 +21,7 @@ import scipy.sparse.linalg as spla
 from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
+from railcorr.passage.envelope import lagrange4, rolling_envelope
 from railcorr.passage.kernel import _HertzTables, _PatchRoughness, _Wheel
 from railcorr.passage.settings import (_check_time_step, contact_period,
                                        evaluation_window)
@@ -57,6 +58,8 @@ class _Setup:
     curv_floor: float        # floor of the along-rail curvature, 1/m
     c_r2: float              # 1: roughness curvature enters Hertz, 0: not
     ch_fixed: float          # > 0: Hertz constant held at this value
+    lin_load: float          # > 0: Hertz linearised about this load, N
+    tension: float           # 1: the contact may carry tension
     n0: float                # static normal force, N
     f0: float                # steady creep force, N
     gamma0: float            # steady creepage
@@ -78,7 +81,8 @@ class _Setup:
             log_k0=self.k0, log_dk=self.dk, alpha=self.tab_alpha,
             beta=self.tab_beta, ch=self.tab_ch, c11=self.tab_c11,
             curv_floor=self.curv_floor, c_r2=self.c_r2,
-            ch_fixed=self.ch_fixed)
+            ch_fixed=self.ch_fixed, lin_load=self.lin_load,
+            tension=self.tension)
 
     def wheel(self) -> _Wheel:
         """The wheel, the rail head and the friction, for the kernel."""
@@ -146,7 +150,8 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
                 f"profile covers [{rp.x[0]:.4f}, {rp.x[-1]:.4f}] m but the "
                 f"passage needs [{need_lo:.4f}, {need_hi:.4f}] m (run-in, "
                 "evaluated bays, run-out and the patch half-length)")
-        _filter_tables(rp, x, a_grid, out=tabs[:, j])
+        _filter_tables(rp, x, a_grid, numerics.contact_geometry,
+                       wheelset.wheel_radius, out=tabs[:, j])
     r_tab, r1_tab, r2_tab = tabs
 
     k0, dk, ta, tb, tch, tc11 = _hertz_tables(wheelset, contact,
@@ -178,20 +183,40 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
         c_r2=1.0 if numerics.roughness_curvature else 0.0,
         ch_fixed=(0.0 if numerics.curvature_in_stiffness
                   else float(co.hertz_constant)),
+        lin_load=n0 if numerics.hertz_law == "linear" else 0.0,
+        tension=1.0 if numerics.contact_tension else 0.0,
         n0=n0, f0=f0, gamma0=gamma0)
 
 
-def _filter_tables(profile, x, a_grid, out=None):
+def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None,
+                   out=None):
     """Patch-filtered roughness, slope and curvature along the wheel path.
 
     For each patch semi-axis of ``a_grid`` the filter of
     :func:`railcorr.roughness.patch_filter` is applied on the profile's own
     grid -- there it is a fixed set of weights, obtained from
     ``patch_filter`` itself applied to a unit impulse, so the definition is
-    shared -- and the result is carried to the wheel positions by 4-point
-    (cubic) Lagrange interpolation, which also gives the slope and the
-    curvature (errors O(dx^4), O(dx^3), O(dx^2) for the smooth filtered
-    profile).
+    shared.
+
+    ``geometry="linearised"`` (the default, docs/model.md §9): the result
+    is carried to the wheel positions by 4-point (cubic) Lagrange
+    interpolation (:func:`railcorr.passage.envelope.lagrange4`), which
+    also gives the slope and the curvature (errors O(dx^4), O(dx^3),
+    O(dx^2) for the smooth filtered profile): all three at the wheel
+    centre.
+
+    ``geometry="envelope"``: the wheel of ``radius`` rolls over each
+    filtered profile (:func:`railcorr.passage.envelope.rolling_envelope`).
+    The roughness the wheel rides on is the envelope height ``z_c(x)``;
+    the slope and the curvature are the filtered profile's at the contact
+    point ``xi*(x)``, where the patch is: the slope is then the envelope's
+    own slope ``z_c'`` and gives the exact contact shift
+    ``xi* - x = R r' / sqrt(1 + r'^2)``, and the curvature, at most
+    ``1/R`` by construction, sets the patch there.  The filter acts
+    first because the patch filter describes how the elastic patch sees
+    the rail (the surface a wheel with a patch of semi-axis ``a`` rests
+    on); a rigid circle is rolled over that surface, not over the raw
+    samples, which no patch of finite size follows.
 
     Returns
     -------
@@ -206,6 +231,11 @@ def _filter_tables(profile, x, a_grid, out=None):
     if i0 - k_max < 0 or i1 + k_max > profile.x.size:
         raise ValueError("profile too short for the patch filter near the "
                          "ends of the wheel path")
+    if geometry == "envelope":
+        # the contact point may lie ahead of or behind the wheel: filter as
+        # far as the profile allows (beyond, the window is cut: the ends of
+        # the path are in the tapered run-in and the run-out)
+        i0, i1 = k_max, profile.x.size - k_max
     seg = profile.r[i0 - k_max:i1 + k_max]
     ximp = dx * np.arange(-2 * k_max - 2, 2 * k_max + 3)
     impulse = rough.Profile(x=ximp, r=(np.abs(ximp) < 0.5 * dx).astype(float))
@@ -215,20 +245,18 @@ def _filter_tables(profile, x, a_grid, out=None):
         # weight of the profile sample at offset +k dx for a query at 0
         w = rough.patch_filter(impulse, -offsets, a)
         rf[:, j] = np.correlate(seg, w, mode="valid")
-    # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
-    s = (x - profile.x[0]) / dx - i0
-    i = np.floor(s).astype(np.intp)
-    t = (s - i)[:, None]
-    nodes = np.stack([rf[i - 1], rf[i], rf[i + 1], rf[i + 2]])
-    w0 = np.stack([-t * (t - 1) * (t - 2) / 6, (t + 1) * (t - 1) * (t - 2) / 2,
-                   -(t + 1) * t * (t - 2) / 2, (t + 1) * t * (t - 1) / 6])
-    w1 = np.stack([-(3 * t**2 - 6 * t + 2) / 6, (3 * t**2 - 4 * t - 1) / 2,
-                   -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6]) / dx
-    w2 = np.stack([-(t - 1), 3 * t - 2, -(3 * t - 1), t]) / dx**2
+    if geometry == "envelope":
+        x_rf = profile.x[0] + dx * i0
+        tabs = [rolling_envelope(rf[:, j], dx, x, radius, x0=x_rf)
+                for j in range(a_grid.size)]
+        tabs = [np.column_stack([t[q] for t in tabs]) for q in (0, 2, 3)]
+    else:
+        # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
+        tabs = lagrange4(rf, (x - profile.x[0]) / dx - i0, dx)
     if out is None:
-        out = np.empty((3, x.size, a_grid.size))
-    for wk, o in zip((w0, w1, w2), out):
-        np.einsum("kna,kn->na", nodes, wk[..., 0], out=o)
+        return tabs
+    for t, o in zip(tabs, out):
+        o[...] = t
     return out
 
 
