@@ -251,21 +251,88 @@ def _class_depth(args):
     track, t, x, r, per_step, wide, contact, wear, m, draw = args
     speed_kmh, load, traction, radius, weight = draw
     wheelset = trf.passage_wheelset(t.wheelset, load, traction, radius)
-    res = psg.simulate(track, wheelset, rough.Profile(x=x, r=r),
-                       speed_kmh=speed_kmh, contact=contact, wear=wear,
-                       numerics=wide, validity=None)   # the step checks
-    diag = {k: int(v) for k, v in res.diagnostics.items()
-            if k.endswith(("_steps", "_table", "_reversals"))}
-    diag["passage_steps"] = int(res.diagnostics["steps"])
-    diag["passage_s"] = float(res.diagnostics["total_s"])   # wall time
-    return t.passages_per_year * per_step * weight * res.wear_depth[:m], diag
+    return _batch_depths((track, wheelset, speed_kmh, x, [r],
+                          [t.passages_per_year * per_step * weight], wide,
+                          contact, wear, m))[0]
+
+
+def _drawn(traffic, table):
+    """The drawn passages of ``table`` (:func:`railcorr.traffic.draws`):
+    (class, plain values) per row."""
+    return [(traffic[c], tuple(float(v) for v in row))
+            for (c, _), row in zip(table.index, table.to_numpy())]
 
 
 def _passage_jobs(track, traffic, table, s, per_step, contact, wear):
     """One realisation's worker jobs of a step: one per drawn passage."""
-    return [(track, traffic[c], s.x, s.r.copy(), per_step, s.wide, contact,
-             wear, s.m, tuple(float(v) for v in row))
-            for (c, _), row in zip(table.index, table.to_numpy())]
+    return [(track, t, s.x, s.r.copy(), per_step, s.wide, contact, wear, s.m,
+             draw) for t, draw in _drawn(traffic, table)]
+
+
+def _batch_key(wheelset, speed_kmh, numerics):
+    """Passages that can share one compiled loop (:func:`_batch_depths`).
+
+    The same wheelset, speed and numerics (hence time step and path): only
+    their rails differ.  A drawn passage (traffic scatter) has its own
+    wheelset and speed: the realisations of a step share it, so it is
+    batched over them.
+    """
+    return (wheelset, float(speed_kmh), numerics)
+
+
+def _batch_jobs(track, traffic, table, setups, per_step, contact, wear):
+    """The passages of a step, one job per :func:`_batch_key`.
+
+    ``table`` is the step's drawn passages (:func:`railcorr.traffic.draws`,
+    shared by the realisations ``setups``).  Returns the jobs for
+    :func:`_batch_depths` and, per job, the (realisation, drawn passage) of
+    each of its passages (the passage's row in ``table``).
+    """
+    draws = _drawn(traffic, table)
+    groups, scales = {}, {}
+    for i, s in enumerate(setups):
+        for j, (t, (speed_kmh, load, traction, radius, weight)) in \
+                enumerate(draws):
+            wheelset = trf.passage_wheelset(t.wheelset, load, traction,
+                                            radius)
+            key = _batch_key(wheelset, speed_kmh, s.wide)
+            groups.setdefault(key, []).append((i, j))
+            # as _class_depth: passages in the step times the drawn weight
+            scales[i, j] = t.passages_per_year * per_step * weight
+    jobs = []
+    for (wheelset, speed_kmh, wide), who in groups.items():
+        s0 = setups[who[0][0]]
+        if any(not np.array_equal(setups[i].x, s0.x) for i, _ in who):
+            raise RuntimeError("the realisations' rails must share one grid")
+        jobs.append((track, wheelset, speed_kmh, s0.x,
+                     [setups[i].r.copy() for i, _ in who],
+                     [scales[ij] for ij in who], wide, contact, wear, s0.m))
+    return jobs, list(groups.values())
+
+
+def _batch_depths(args):
+    """Depths and diagnostics of passages over several rails (worker).
+
+    One wheelset at one speed over the rails ``rs`` (on the grid ``x``) in
+    one compiled loop (:func:`railcorr.passage.simulate_many`); each depth
+    is its ``scale`` (passages in the step, times the drawn passage's
+    weight) times the wear of the passage, on the worn window (``m``
+    samples).
+    """
+    track, wheelset, speed_kmh, x, rs, scales, wide, contact, wear, m = args
+    results = psg.simulate_many(
+        track, wheelset, [rough.Profile(x=x, r=r) for r in rs],
+        speed_kmh=speed_kmh, contact=contact, wear=wear, numerics=wide,
+        validity=None)                                  # the step checks
+    parts = []
+    for scale, res in zip(scales, results):
+        diag = {k: int(v) for k, v in res.diagnostics.items()
+                if k.endswith(("_steps", "_table", "_reversals"))}
+        diag["passage_steps"] = int(res.diagnostics["steps"])
+        # wall time: the batch's share
+        diag["passage_s"] = float(res.diagnostics["total_s"])
+        parts.append((scale * res.wear_depth[:m], diag))
+    return parts
 
 
 def _sum_classes(parts, m):
@@ -552,12 +619,16 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                             n_per_band=n_per_band).r, dtype=float)
                 per_step = 1.0 if adaptive else years / n_steps
                 # the passages of this Euler update, shared by the
-                # realisations (new draws in every update)
+                # realisations (new draws in every update); those of one
+                # wheelset and speed run together (one job)
                 table = trf.draws(traffic, seed, k + 1)
-                jobs = [job for s in setups for job in _passage_jobs(
-                    track, traffic, table, s, per_step, contact, wear)]
-                parts = pool.map(_class_depth, jobs)
+                jobs, who = _batch_jobs(track, traffic, table, setups,
+                                        per_step, contact, wear)
                 nc = len(table)
+                parts = [None] * (len(setups) * nc)
+                for done, ij in zip(pool.map(_batch_depths, jobs), who):
+                    for part, (i, j) in zip(done, ij):
+                        parts[i * nc + j] = part
                 sums = [_sum_classes(parts[i * nc:(i + 1) * nc], s.m)
                         for i, s in enumerate(setups)]
                 broken = step_verdict([d for _, d in sums], validity)

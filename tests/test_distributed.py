@@ -36,9 +36,11 @@ def test_grow_on_a_local_cluster_is_the_serial_run(client):
                           on_dask.spectra.to_numpy())
     for a, b in zip(serial.wear, on_dask.wear):
         assert np.array_equal(a[0].r, b[0].r)
-    # the workers use the modes shipped to them
+    # the workers use the modes shipped to them (a step's realisations are
+    # one batched job, so a worker may have had no job: nothing installed)
     shipped = client.run(_shipped_tracks)
-    assert all(v == [20] for v in shipped.values())
+    assert all(v in ([], [20]) for v in shipped.values())
+    assert [20] in shipped.values()
 
 
 def _shipped_tracks():

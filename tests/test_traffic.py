@@ -76,20 +76,35 @@ def test_same_seed_same_growth_and_draws_recorded():
 
 def test_realisations_of_a_step_share_the_passages(monkeypatch):
     seen = []
-    real = growth._class_depth
+    real = growth._batch_depths
 
     def spy(args):
-        seen.append((args[3][0], args[-1]))      # (profile's first x, draw)
+        seen.append(args)
         return real(args)
 
-    monkeypatch.setattr(growth, "_class_depth", spy)
+    monkeypatch.setattr(growth, "_batch_depths", spy)
     growth.grow(TRACK, [PAX, params.FREIGHT_TRAFFIC], **KW)
-    per_real = len(seen) // 2
-    assert per_real == 3
-    first = [d for _, d in seen[:per_real]]
-    second = [d for _, d in seen[per_real:]]
-    assert first == second
-    assert first[0] != first[1]        # two different passenger passages
+    # one job per drawn passage (2 passenger, 1 freight), each over both
+    # realisations' rails: the realisations ride the same passages
+    assert len(seen) == 3
+    assert all(len(job[4]) == 2 for job in seen)
+    assert all(not np.array_equal(job[4][0], job[4][1]) for job in seen)
+    pax = [(job[1], job[2]) for job in seen if job[2] > 100.0]  # km/h
+    assert len(pax) == 2 and pax[0] != pax[1]  # two different passages
+
+
+def test_batched_scatter_step_equals_the_realisation_parallel_scheme():
+    """The drawn passages batched over the realisations (grow) give each
+    realisation the spectra of its own passage-by-passage run."""
+    traffic = [PAX, params.FREIGHT_TRAFFIC]
+    g = growth.grow(TRACK, traffic, n_steps=2, years=2.0, **KW)
+    jobs = growth.realisation_jobs(
+        TRACK, traffic, growth.rough.initial_spectrum(), 2, 2, 2.0, 0, NUM,
+        params.CONTACT, params.WEAR, growth.rough.DEFAULT_N_PER_BAND,
+        0.010, 0.100)
+    par = growth.run_jobs(jobs, "serial", False)
+    for a, b in zip(g.realisation_spectra, par):
+        np.testing.assert_array_equal(a.to_numpy(), b[0].to_numpy())
 
 
 def test_k1_without_scatter_reproduces_the_plain_run_bit_for_bit():

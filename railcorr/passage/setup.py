@@ -38,9 +38,9 @@ class _Setup:
     npsi: np.ndarray         # (n, 4) rotation shape functions
     g_el: np.ndarray         # (n,) in-element flexibility, m/N
     a_grid: np.ndarray       # semi-axes of the filter table, m
-    r_tab: np.ndarray        # (n, n_a) filtered roughness
-    r1_tab: np.ndarray       # (n, n_a) its slope
-    r2_tab: np.ndarray       # (n, n_a) its curvature
+    r_tab: np.ndarray        # (n_prof, n, n_a) filtered roughness, per
+    r1_tab: np.ndarray       # (n_prof, n, n_a) its slope       profile
+    r2_tab: np.ndarray       # (n_prof, n, n_a) its curvature
     k0: float                # curvature grid start, 1/m (log-uniform)
     dk: float
     tab_alpha: np.ndarray    # Hertz coefficients over ln(curvature_along)
@@ -64,10 +64,16 @@ class _Setup:
     f0: float                # steady creep force, N
     gamma0: float            # steady creepage
 
-    def patch_roughness(self) -> _PatchRoughness:
-        """The filtered-roughness tables, grouped for the kernel."""
-        return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab,
-                               r1=self.r1_tab, r2=self.r2_tab)
+    def patch_roughness(self, j: int | None = None) -> _PatchRoughness:
+        """The filtered-roughness tables, grouped for the kernel.
+
+        Every profile's (``j`` None: 3-D tables) or profile ``j``'s (2-D).
+        """
+        if j is None:
+            return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab,
+                                   r1=self.r1_tab, r2=self.r2_tab)
+        return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab[j],
+                               r1=self.r1_tab[j], r2=self.r2_tab[j])
 
     def hertz_tables(self) -> _HertzTables:
         """The Hertz tables and their switches, grouped for the kernel."""
@@ -98,8 +104,11 @@ def _hertz_tables(wheelset, contact, floor):
     return table.log_k0, table.log_step, alpha, beta, gamma ** -1.5, c11
 
 
-def _prepare(track, wheelset, profile, speed, contact, numerics,
+def _prepare(track, wheelset, profiles, speed, contact, numerics,
              fixed_load_x=None):
+    """The set-up of the passages over ``profiles`` (a sequence of
+    :class:`railcorr.roughness.Profile`): one wheel path, one filter table
+    per profile."""
     model = trk.build(track)
     x_start, x_end = evaluation_window(track, numerics)
     s = track.sleeper.spacing
@@ -132,16 +141,18 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
     a_static = float(co.alpha) * wheelset.static_load ** (1.0 / 3.0)
     a_grid = a_static * np.array([0.02, 0.2, 0.4, 0.55, 0.7, 0.8, 0.9, 1.0,
                                   1.1, 1.2, 1.3, 1.45, 1.6, 1.8, 2.1, 2.5])
-    rp = _taper(profile, x0, numerics.taper_bays * s)
     need_lo, need_hi = x[0] - a_grid[-1] - 2e-3, x[-1] + a_grid[-1] + 2e-3
-    if rp.x[0] > need_lo or rp.x[-1] < need_hi:
-        raise ValueError(
-            f"profile covers [{rp.x[0]:.4f}, {rp.x[-1]:.4f}] m but the "
-            f"passage needs [{need_lo:.4f}, {need_hi:.4f}] m (run-in, "
-            "evaluated bays, run-out and the patch half-length)")
-    r_tab, r1_tab, r2_tab = _filter_tables(rp, x, a_grid,
-                                           numerics.contact_geometry,
-                                           wheelset.wheel_radius)
+    tabs = np.empty((3, len(profiles), x.size, a_grid.size))
+    for j, profile in enumerate(profiles):
+        rp = _taper(profile, x0, numerics.taper_bays * s)
+        if rp.x[0] > need_lo or rp.x[-1] < need_hi:
+            raise ValueError(
+                f"profile covers [{rp.x[0]:.4f}, {rp.x[-1]:.4f}] m but the "
+                f"passage needs [{need_lo:.4f}, {need_hi:.4f}] m (run-in, "
+                "evaluated bays, run-out and the patch half-length)")
+        _filter_tables(rp, x, a_grid, numerics.contact_geometry,
+                       wheelset.wheel_radius, out=tabs[:, j])
+    r_tab, r1_tab, r2_tab = tabs
 
     k0, dk, ta, tb, tch, tc11 = _hertz_tables(wheelset, contact,
                                               numerics.curvature_floor)
@@ -177,7 +188,8 @@ def _prepare(track, wheelset, profile, speed, contact, numerics,
         n0=n0, f0=f0, gamma0=gamma0)
 
 
-def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None):
+def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None,
+                   out=None):
     """Patch-filtered roughness, slope and curvature along the wheel path.
 
     For each patch semi-axis of ``a_grid`` the filter of
@@ -209,7 +221,8 @@ def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None):
     Returns
     -------
     r, r1, r2 : numpy.ndarray, shape (x.size, a_grid.size)
-        Filtered roughness (m), slope (-) and curvature (1/m).
+        Filtered roughness (m), slope (-) and curvature (1/m); written into
+        ``out`` (shape (3, x.size, a_grid.size)) when given.
     """
     dx = profile.dx
     k_max = int(np.ceil(a_grid.max() / dx)) + 2
@@ -236,9 +249,15 @@ def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None):
         x_rf = profile.x[0] + dx * i0
         tabs = [rolling_envelope(rf[:, j], dx, x, radius, x0=x_rf)
                 for j in range(a_grid.size)]
-        return [np.column_stack([t[q] for t in tabs]) for q in (0, 2, 3)]
-    # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
-    return lagrange4(rf, (x - profile.x[0]) / dx - i0, dx)
+        tabs = [np.column_stack([t[q] for t in tabs]) for q in (0, 2, 3)]
+    else:
+        # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
+        tabs = lagrange4(rf, (x - profile.x[0]) / dx - i0, dx)
+    if out is None:
+        return tabs
+    for t, o in zip(tabs, out):
+        o[...] = t
+    return out
 
 
 @functools.lru_cache(maxsize=1024)
