@@ -5,7 +5,8 @@ Computes the figures and tables of the notebooks at full fidelity (or in
 quick mode), writes PNG figures and CSV tables to ``DIR`` (default
 ``reproduction/``; without matplotlib the tables only, and it says so),
 and prints every reproduced quantity next to the paper's value.  Expensive
-results (wear spectra after one passage, growth over a year) go through
+results (wear spectra after one passage, growth over a year and over the
+site's years, the level study, the remedy sweeps) go through
 :func:`railcorr.cache.cached_table`: full runs regenerate the caches in
 :data:`railcorr.cache.RESULTS_DIR` (in the working copy the committed
 ``data/results/``, and the README figure in ``data/figures/``); quick runs
@@ -181,7 +182,7 @@ def step_growth(out: Path, quick: bool, rows: list, figures: bool = True):
 
 def step_years(out: Path, quick: bool, rows: list, figures: bool = True):
     """Notebook 04: the site's years (validity, converged steps, field,
-    traffic scatter).
+    traffic scatter, the envelope geometry) and the level study.
 
     Tables only (notebook 04 draws them); ``figures`` is accepted for the
     common signature of the steps.
@@ -258,7 +259,68 @@ def _level_study(out, quick, rows, directory, executor):
                      float("nan"), "dB"))
 
 
-STEPS = [step_track, step_roughness, step_passage, step_growth, step_years]
+def step_remedies(out: Path, quick: bool, rows: list, figures: bool = True):
+    """Notebook 05: every remedy's sweep and their ranking.
+
+    Full fidelity reads (or, where a cache is not valid, regenerates)
+    ``data/results/05_*`` (7 realisations x 20 bays on the 50-bay track);
+    quick mode runs the same sweeps small (2 x 4 bays on the 20-bay track,
+    fewer magnitudes) into the output's cache folder.  Tables only.
+    """
+    from railcorr import remedies, sweep
+
+    directory = (out / "cache") if quick else None
+    track = sweep.QUICK_TRACK if quick else params.SILENT_TRACK
+    numerics = passage.Numerics(evaluated_bays=4 if quick else 20)
+    cat = remedies.catalogue(track, params.PASSENGER_TRAFFIC, quick=quick)
+    tables = {}
+    for name in remedies.REMEDIES:
+        tables[name], _, _ = sweep.cached_run(
+            f"05_{name}" + ("_quick" if quick else ""), cat[name],
+            directory=directory, n_realisations=2 if quick else 7,
+            numerics=numerics, executor=_settings(quick)["executor"],
+            progress=False)
+        _csv(tables[name], out / f"05_{name}.csv")
+    ranking = sweep.rank_remedies(tables, bands_mm=REMEDY_BANDS_MM)
+    _csv(ranking, out / "05_ranking.csv")
+    best = ranking.iloc[0]
+    rows.append((f"remedies: largest 25-40 mm reduction ({best['remedy']}, "
+                 f"{best['variant']}) (dB)", float(best["reduction, dB"]),
+                 float("nan"), "dB"))
+
+
+def step_linear(out: Path, quick: bool, rows: list, figures: bool = True):
+    """Notebook 06: the linear model's growth in a year against the time
+    domain's committed years, and the committed comparison of the two on
+    the paper's four cases (read, not recomputed: notebook 06 makes it)."""
+    from railcorr import linear
+
+    table = {}
+    for key, traffic, name in (
+            ("passenger", params.PASSENGER_TRAFFIC, "year_passenger"),
+            ("freight", params.FREIGHT_TRAFFIC, "year_freight")):
+        table[f"{key}, linear model, dB"] = linear.growth_rate(
+            params.SILENT_TRACK, traffic)["growth_db_per_year"]
+        cached = growth.read_cached_grow(name)
+        if cached is not None:
+            table[f"{key}, time domain, dB"] = cached[0][1] - cached[0][0]
+    table = pd.DataFrame(table)
+    _csv(table, out / "06_growth_linear_vs_time_domain.csv")
+    got = cache.read_table(linear.COMPARISON_NAME)
+    if got is not None:
+        _csv(got[0], out / f"{linear.COMPARISON_NAME}.csv")
+    g = table["passenger, linear model, dB"]
+    rows.append(("linear model: band of largest passenger growth (mm)",
+                 float(rough.nominal_mm([g.idxmax()])[0]),
+                 float(paper_targets()["value"]["growth_peak_passenger_mm"]),
+                 "mm"))
+
+
+#: The band group of the remedies' ranking (the paper's corrugation).
+REMEDY_BANDS_MM = (25.0, 31.5, 40.0)
+
+STEPS = [step_track, step_roughness, step_passage, step_growth, step_years,
+         step_remedies, step_linear]
 
 
 def check_out(out) -> Path:

@@ -20,7 +20,9 @@ from railcorr import reproduce
 TABLES = ("01_characteristic_frequencies.csv", "02_round_trip.csv",
           "03_wear_spectra.csv", "04_one_year.csv", "04_site_years.csv",
           "04_site_steps.csv", "04_site_years_scatter.csv",
-          "04_site_years_envelope.csv", "04_level_study.csv", "summary.csv")
+          "04_site_years_envelope.csv", "04_level_study.csv",
+          "05_ranking.csv", "05_pads.csv", "06_growth_linear_vs_time_domain.csv",
+          "summary.csv")
 FIGURES = ("01_mobility.png", "02_realisations.png", "03_wear_spectra.png",
            "04_one_year.png")
 
