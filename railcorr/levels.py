@@ -34,7 +34,7 @@ from railcorr import growth, linear, params, passage
 from railcorr import roughness as rough
 from railcorr.cache import cached_table, plain, read_table
 from railcorr.validity import (DIAGNOSTIC_KEYS, ENVELOPE_KEYS, VALIDITY,
-                               Validity)
+                               Validity, step_verdict)
 
 __all__ = ["OFFSETS_DB", "SWITCHES", "SPREADINGS", "PERMISSIVE",
            "level_study", "linear_levels", "cached_level_study",
@@ -146,18 +146,12 @@ def level_study(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
             per = np.stack([r.iloc[:, 1] - r.iloc[:, 0]
                             for r in g.realisation_spectra])
             diag = g.diagnostics
-            shares = {}
-            for key in DIAGNOSTIC_KEYS:
-                shares[f"share_{key}"] = max(
-                    d[0].get(key, 0) / max(d[0].get("passage_steps", 1), 1)
-                    for d in diag)
-            for key in ENVELOPE_KEYS:     # the envelope geometry's counts
-                if any(key in d[0] for d in diag):
-                    shares[f"share_{key}"] = max(
-                        d[0].get(key, 0) / max(d[0].get("passage_steps", 1),
-                                               1) for d in diag)
-            valid = all(shares.get(f"share_{k}", 0.0) <= tol
-                        for k, tol in VALIDITY.thresholds().items())
+            step = [d[0] for d in diag]     # the year's one step, per realisation
+            keys = DIAGNOSTIC_KEYS + tuple(  # the envelope's, where counted
+                k for k in ENVELOPE_KEYS if any(k in d for d in step))
+            shares = {f"share_{k}": max(d.get(k, 0) / max(
+                d.get("passage_steps", 1), 1) for d in step) for k in keys}
+            valid = not step_verdict(step, VALIDITY)
             spec = g.spectra
             growth_db = (spec[1] - spec[0]).to_numpy()
             spread_db = (per.std(axis=0, ddof=1) if per.shape[0] > 1
