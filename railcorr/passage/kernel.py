@@ -470,27 +470,13 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
     un0 = un1 = un2 = un3 = 0.0
     uf0 = uf1 = uf2 = uf3 = 0.0
     if i >= 0:
-        d0, d1, d2, d3 = (max(dofs[i, 0], 0), max(dofs[i, 1], 0),
-                          max(dofs[i, 2], 0), max(dofs[i, 3], 0))
-        un0, un1, un2, un3 = (_free(dofs[i, 0], nw[i, 0]),
-                              _free(dofs[i, 1], nw[i, 1]),
-                              _free(dofs[i, 2], nw[i, 2]),
-                              _free(dofs[i, 3], nw[i, 3]))
-        uf0, uf1, uf2, uf3 = (_free(dofs[i, 0], -head * npsi[i, 0]),
-                              _free(dofs[i, 1], -head * npsi[i, 1]),
-                              _free(dofs[i, 2], -head * npsi[i, 2]),
-                              _free(dofs[i, 3], -head * npsi[i, 3]))
+        d0, d1, d2, d3 = _row_dofs(dofs, i)
+        un0, un1, un2, un3 = _free_row(dofs, nw, i, 1.0)
+        uf0, uf1, uf2, uf3 = _free_row(dofs, npsi, i, -head)
     m = i_next
-    o0, o1, o2, o3 = (max(dofs[m, 0], 0), max(dofs[m, 1], 0),
-                      max(dofs[m, 2], 0), max(dofs[m, 3], 0))
-    vn0, vn1, vn2, vn3 = (_free(dofs[m, 0], nw[m, 0]),
-                          _free(dofs[m, 1], nw[m, 1]),
-                          _free(dofs[m, 2], nw[m, 2]),
-                          _free(dofs[m, 3], nw[m, 3]))
-    vp0, vp1, vp2, vp3 = (_free(dofs[m, 0], npsi[m, 0]),
-                          _free(dofs[m, 1], npsi[m, 1]),
-                          _free(dofs[m, 2], npsi[m, 2]),
-                          _free(dofs[m, 3], npsi[m, 3]))
+    o0, o1, o2, o3 = _row_dofs(dofs, m)
+    vn0, vn1, vn2, vn3 = _free_row(dofs, nw, m, 1.0)
+    vp0, vp1, vp2, vp3 = _free_row(dofs, npsi, m, 1.0)
     for j in range(n_prof):
         rw_z[j] = 0.0
         rv_z[j] = 0.0
@@ -558,6 +544,23 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
 def _free(dof, value):
     """``value`` at a free DOF (index >= 0), else 0."""
     return value if dof >= 0 else 0.0
+
+
+@_njit
+def _row_dofs(dofs, i):
+    """The four DOFs of the element at step ``i`` (0 where not free)."""
+    return (max(dofs[i, 0], 0), max(dofs[i, 1], 0), max(dofs[i, 2], 0),
+            max(dofs[i, 3], 0))
+
+
+@_njit
+def _free_row(dofs, shape, i, scale):
+    """``scale`` times the four shape functions of step ``i``, 0 at a DOF
+    that is not free."""
+    return (_free(dofs[i, 0], scale * shape[i, 0]),
+            _free(dofs[i, 1], scale * shape[i, 1]),
+            _free(dofs[i, 2], scale * shape[i, 2]),
+            _free(dofs[i, 3], scale * shape[i, 3]))
 
 
 @_njit
