@@ -238,35 +238,11 @@ class _Setup:
                              r=depth[self.edge:self.edge + self.n].copy())
 
 
-def _class_depth(args):
-    """One simulated passage's share of its class's depth (worker).
-
-    ``passages_per_year * per_step * weight * wear_depth`` of one driven
-    passage over the current rail ``r``, on the worn window (``m``
-    samples); ``draw`` is the passage's plain values
-    (:data:`railcorr.traffic.DRAW_COLUMNS` and the weight 1/K, from
-    :func:`railcorr.traffic.draws`), so that the K passages of a class sum
-    to its passages in the step times their mean wear.
-    """
-    track, t, x, r, per_step, wide, contact, wear, m, draw = args
-    speed_kmh, load, traction, radius, weight = draw
-    wheelset = trf.passage_wheelset(t.wheelset, load, traction, radius)
-    return _batch_depths((track, wheelset, speed_kmh, x, [r],
-                          [t.passages_per_year * per_step * weight], wide,
-                          contact, wear, m))[0]
-
-
 def _drawn(traffic, table):
     """The drawn passages of ``table`` (:func:`railcorr.traffic.draws`):
     (class, plain values) per row."""
     return [(traffic[c], tuple(float(v) for v in row))
             for (c, _), row in zip(table.index, table.to_numpy())]
-
-
-def _passage_jobs(track, traffic, table, s, per_step, contact, wear):
-    """One realisation's worker jobs of a step: one per drawn passage."""
-    return [(track, t, s.x, s.r.copy(), per_step, s.wide, contact, wear, s.m,
-             draw) for t, draw in _drawn(traffic, table)]
 
 
 def _batch_key(wheelset, speed_kmh, numerics):
@@ -297,7 +273,7 @@ def _batch_jobs(track, traffic, table, setups, per_step, contact, wear):
                                             radius)
             key = _batch_key(wheelset, speed_kmh, s.wide)
             groups.setdefault(key, []).append((i, j))
-            # as _class_depth: passages in the step times the drawn weight
+            # passages in the step times the drawn weight (1/K)
             scales[i, j] = t.passages_per_year * per_step * weight
     jobs = []
     for (wheelset, speed_kmh, wide), who in groups.items():
@@ -335,6 +311,26 @@ def _batch_depths(args):
     return parts
 
 
+def _step_depths(run, track, traffic, table, setups, per_step, contact,
+                 wear):
+    """Each realisation's depth and diagnostics over one step.
+
+    The step's drawn passages ``table`` over the rails of ``setups``, in
+    the jobs of :func:`_batch_jobs`, run by ``run`` (``map``-like: a pool's
+    or the built-in), then summed per realisation in traffic order
+    (:func:`_sum_classes`).
+    """
+    jobs, who = _batch_jobs(track, traffic, table, setups, per_step,
+                            contact, wear)
+    nc = len(table)
+    parts = [None] * (len(setups) * nc)
+    for done, ij in zip(run(_batch_depths, jobs), who):
+        for part, (i, j) in zip(done, ij):
+            parts[i * nc + j] = part
+    return [_sum_classes(parts[i * nc:(i + 1) * nc], s.m)
+            for i, s in enumerate(setups)]
+
+
 def _sum_classes(parts, m):
     """The step's depth (passages summed in traffic order) and diagnostics."""
     depth = np.zeros(m)
@@ -370,9 +366,8 @@ def _one_realisation(args):
     per_step = years / n_steps
     for k in range(n_steps):
         table = trf.draws(traffic, run_seed, k + 1)
-        parts = [_class_depth(job) for job in _passage_jobs(
-            track, traffic, table, s, per_step, contact, wear)]
-        depth, step_diag = _sum_classes(parts, s.m)
+        (depth, step_diag), = _step_depths(map, track, traffic, table, [s],
+                                           per_step, contact, wear)
         depth = _resist(depth, s, wear)
         s.r[s.j0:s.j0 + s.m] -= depth * s.fade
         wears.append(s.wear_window(depth))
@@ -622,15 +617,8 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                 # realisations (new draws in every update); those of one
                 # wheelset and speed run together (one job)
                 table = trf.draws(traffic, seed, k + 1)
-                jobs, who = _batch_jobs(track, traffic, table, setups,
-                                        per_step, contact, wear)
-                nc = len(table)
-                parts = [None] * (len(setups) * nc)
-                for done, ij in zip(pool.map(_batch_depths, jobs), who):
-                    for part, (i, j) in zip(done, ij):
-                        parts[i * nc + j] = part
-                sums = [_sum_classes(parts[i * nc:(i + 1) * nc], s.m)
-                        for i, s in enumerate(setups)]
+                sums = _step_depths(pool.map, track, traffic, table, setups,
+                                    per_step, contact, wear)
                 broken = step_verdict([d for _, d in sums], validity)
                 if broken:
                     verdict = {"valid": False, "left_at_years": float(t),
