@@ -24,19 +24,27 @@ _ROWS: dict = {}  # (track, f_max_hz, method) -> (modes, their rows)
 
 def _mode_rows(key, cm):
     """The output and input rows of the complex modes ``cm`` of ``key =
-    (track, f_max_hz, method)``, real and imaginary parts apart
-    (contiguous, for the kernel), kept while ``key`` has these modes (modes
-    shipped by :func:`railcorr.passage.modes.install` replace them)."""
+    (track, f_max_hz, method)``: the displacement output ``Rw`` and the
+    input ``Lin``, real and imaginary parts apart (contiguous, for the
+    kernel), kept while ``key`` has these modes (modes shipped by
+    :func:`railcorr.passage.modes.install` replace them).  Where the input
+    is the output (refined modes are scaled so) the kernel gets the same
+    arrays twice, and reads each row once.
+    """
     hit = _ROWS.get(key)
     if hit is not None and hit[0] is cm:
         return hit[1]
-    rows = []
-    for a in (cm.Rw_weighted, cm.Rv_weighted, cm.Lin):
-        rows += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
+    R_re = np.ascontiguousarray(cm.Rw.real)
+    R_im = np.ascontiguousarray(cm.Rw.imag)
+    if np.array_equal(cm.Lin, cm.Rw):
+        rows = (R_re, R_im, R_re, R_im)
+    else:
+        rows = (R_re, R_im, np.ascontiguousarray(cm.Lin.real),
+                np.ascontiguousarray(cm.Lin.imag))
     if len(_ROWS) >= 8:
         _ROWS.pop(next(iter(_ROWS)))
-    _ROWS[key] = (cm, tuple(rows))
-    return _ROWS[key][1]
+    _ROWS[key] = (cm, rows)
+    return rows
 
 
 def _step_weights(lam, dt):
@@ -93,19 +101,23 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     free = d0 >= 0
     dd = np.where(free, d0, 0)
     cin = np.where(free, S.nw[0] * S.n0 - S.head * S.npsi[0] * S.f0, 0.0)
-    wz1 = e * z0 + g0m1 * (cin @ cm.Lin[dd])
+    # (the kernel's state is the weighted one, weight times z)
+    wz1 = cm.weight * (e * z0 + g0m1 * (cin @ cm.Lin[dd]))
+    g = cm.weight * h
     w0 = float(np.where(free, S.nw[0], 0.0)
                @ (cm.Rw_weighted[dd] @ z0).real)
     elem, Gw, Gv = _element_runs(S, cm)
     path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs, nw=S.nw,
                  npsi=S.npsi, g_el=S.g_el)
-    Rw_re, Rw_im, Rv_re, Rv_im, L_re, L_im = _mode_rows(
+    R_re, R_im, L_re, L_im = _mode_rows(
         (track, f_max, numerics.eigen_method), cm)
     modes = _TrackModes(
         e_re=np.ascontiguousarray(e.real), e_im=np.ascontiguousarray(e.imag),
-        h_re=np.ascontiguousarray(h.real), h_im=np.ascontiguousarray(h.imag),
-        Rw_re=Rw_re, Rw_im=Rw_im, Rv_re=Rv_re, Rv_im=Rv_im, L_re=L_re,
-        L_im=L_im, elem=elem, Gw=Gw, Gv=Gv, g_res=cm.g_res,
+        g_re=np.ascontiguousarray(g.real), g_im=np.ascontiguousarray(g.imag),
+        lam_re=np.ascontiguousarray(cm.lam.real),
+        lam_im=np.ascontiguousarray(cm.lam.imag),
+        R_re=R_re, R_im=R_im, L_re=L_re, L_im=L_im,
+        elem=elem, Gw=Gw, Gv=Gv, g_res=cm.g_res,
         g_res_dx=cm.g_res_x[1] - cm.g_res_x[0], spacing=cm.spacing,
         x_ref=model.centre_sleeper_x)
     start = _Start(n0=S.n0, f0=S.f0, gamma0=S.gamma0, vw0=vw0, w0=w0,

@@ -56,17 +56,24 @@ class _TrackModes(NamedTuple):
     """The track reduced to complex modes (:mod:`railcorr.passage.modes`).
 
     Structure of arrays: real and imaginary parts apart, each contiguous
-    over the modes, so that the mode loops vectorise.
+    over the modes, so that the mode loops vectorise.  The kernel's state
+    is each mode's coordinate times its weight (2 for a conjugate pair, 1
+    for a real mode), so that the outputs are plain sums over the modes;
+    the velocity output is ``lam`` times the displacement output (the
+    eigenvector's velocity part is ``lam`` times its displacement part), so
+    only the displacement rows are read.  Where the input rows are the
+    output rows (refined modes, scaled so), ``L_re is R_re``: every row is
+    read once per step.
     """
 
     e_re: np.ndarray     # (k,) exp(lam dt), the step's state transition
     e_im: np.ndarray
-    h_re: np.ndarray     # (k,) its input weight exp(lam dt) G1 + G0 - G1
-    h_im: np.ndarray
-    Rw_re: np.ndarray    # (n_dof, k) displacement output, times the weight
-    Rw_im: np.ndarray
-    Rv_re: np.ndarray    # (n_dof, k) velocity output, times the weight
-    Rv_im: np.ndarray
+    g_re: np.ndarray     # (k,) input weight: weight (exp(lam dt) G1 + G0 - G1)
+    g_im: np.ndarray
+    lam_re: np.ndarray   # (k,) eigenvalues, 1/s
+    lam_im: np.ndarray
+    R_re: np.ndarray     # (n_dof, k) displacement output per DOF
+    R_im: np.ndarray
     L_re: np.ndarray     # (n_dof, k) modal input per DOF
     L_im: np.ndarray
     elem: np.ndarray     # (n,) row of the element tables at each step
@@ -346,7 +353,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     not depend on the others, nor on how many run together.
     """
     x, dt, speed, dofs, nw, npsi, g_el = path
-    (e_re, e_im, h_re, h_im, Rw_re, Rw_im, Rv_re, Rv_im, L_re, L_im, elem,
+    (e_re, e_im, g_re, g_im, lam_re, lam_im, R_re, R_im, L_re, L_im, elem,
      Gw, Gv, g_res, g_res_dx, spacing, x_ref) = modes
     a_grid, r_all, r1_all, r2_all = roughness
     radius, head = wheel.radius, wheel.head
@@ -442,25 +449,27 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
              rw_z, rv_z):
     """One pass over the modes: end of step ``i``, outputs at ``i_next``.
 
-    With the forces ``n_c``, ``f_c`` of step ``i`` (``i < 0``: none yet),
-    the modal input ``p = N l_N + F l_F``, the state at the end of the step
-    ``z = wz + G1 p`` and its prediction for the next step,
-    ``wz <- e z + (G0 - G1) p = e wz + h p``; then the outputs of the
-    predicted state at the wheel of step ``i_next``, ``rw_z = Re(c_w . wz)``
-    and ``rv_z = Re(c_v . wz)``.  ``l_N``, ``l_F`` (the input rows of the
-    element's DOFs, weighted with the shape functions and the rail head) and
-    ``c_w``, ``c_v`` (the output rows likewise) are formed once per block of
-    modes for all profiles, which then run over the block in turn.
+    With the forces ``n_c``, ``f_c`` of step ``i`` (``i < 0``: none yet)
+    and the weighted state ``y`` (weight times the complex-mode state), the
+    state at the end of the step and its prediction for the next step,
+    ``y <- e y + N a + F b`` with ``a = g l_N``, ``b = g l_F`` (``l_N``,
+    ``l_F`` the input rows of the element's DOFs weighted with the shape
+    functions and the rail head, ``g`` the weighted input weight); then the
+    outputs of the predicted state at the wheel of step ``i_next``,
+    ``rw_z = Re(c_w . y)`` and ``rv_z = Re(lam c_v . y)`` (``c_w``, ``c_v``
+    the output rows weighted with the shape functions of ``w`` and
+    ``psi``).  ``a``, ``b``, ``c_w`` and ``lam c_v`` are formed once per
+    block of modes for all profiles, which then run over the block in turn.
     """
-    (e_re, e_im, h_re, h_im, Rw_re, Rw_im, Rv_re, Rv_im, L_re, L_im, elem,
+    (e_re, e_im, g_re, g_im, lam_re, lam_im, R_re, R_im, L_re, L_im, elem,
      Gw, Gv, g_res, g_res_dx, spacing, x_ref) = modes
     n_prof = wz_re.shape[0]
     k = e_re.shape[0]
     b = _BLOCK
-    ln_re = np.empty(b)
-    ln_im = np.empty(b)
-    lf_re = np.empty(b)
-    lf_im = np.empty(b)
+    an_re = np.empty(b)
+    an_im = np.empty(b)
+    af_re = np.empty(b)
+    af_im = np.empty(b)
     cw_re = np.empty(b)
     cw_im = np.empty(b)
     cv_re = np.empty(b)
@@ -488,29 +497,34 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
                               L_re[d2, q0:q1], L_re[d3, q0:q1])
         li0, li1, li2, li3 = (L_im[d0, q0:q1], L_im[d1, q0:q1],
                               L_im[d2, q0:q1], L_im[d3, q0:q1])
-        wr0, wr1, wr2, wr3 = (Rw_re[o0, q0:q1], Rw_re[o1, q0:q1],
-                              Rw_re[o2, q0:q1], Rw_re[o3, q0:q1])
-        wi0, wi1, wi2, wi3 = (Rw_im[o0, q0:q1], Rw_im[o1, q0:q1],
-                              Rw_im[o2, q0:q1], Rw_im[o3, q0:q1])
-        vr0, vr1, vr2, vr3 = (Rv_re[o0, q0:q1], Rv_re[o1, q0:q1],
-                              Rv_re[o2, q0:q1], Rv_re[o3, q0:q1])
-        vi0, vi1, vi2, vi3 = (Rv_im[o0, q0:q1], Rv_im[o1, q0:q1],
-                              Rv_im[o2, q0:q1], Rv_im[o3, q0:q1])
+        rr0, rr1, rr2, rr3 = (R_re[o0, q0:q1], R_re[o1, q0:q1],
+                              R_re[o2, q0:q1], R_re[o3, q0:q1])
+        ri0, ri1, ri2, ri3 = (R_im[o0, q0:q1], R_im[o1, q0:q1],
+                              R_im[o2, q0:q1], R_im[o3, q0:q1])
+        gr = g_re[q0:q1]
+        gi = g_im[q0:q1]
         for t in range(nb):
-            ln_re[t] = un0 * lr0[t] + un1 * lr1[t] + un2 * lr2[t] + un3 * lr3[t]
-            ln_im[t] = un0 * li0[t] + un1 * li1[t] + un2 * li2[t] + un3 * li3[t]
-            lf_re[t] = uf0 * lr0[t] + uf1 * lr1[t] + uf2 * lr2[t] + uf3 * lr3[t]
-            lf_im[t] = uf0 * li0[t] + uf1 * li1[t] + uf2 * li2[t] + uf3 * li3[t]
+            lnr = un0 * lr0[t] + un1 * lr1[t] + un2 * lr2[t] + un3 * lr3[t]
+            lni = un0 * li0[t] + un1 * li1[t] + un2 * li2[t] + un3 * li3[t]
+            lfr = uf0 * lr0[t] + uf1 * lr1[t] + uf2 * lr2[t] + uf3 * lr3[t]
+            lfi = uf0 * li0[t] + uf1 * li1[t] + uf2 * li2[t] + uf3 * li3[t]
+            an_re[t] = gr[t] * lnr - gi[t] * lni
+            an_im[t] = gr[t] * lni + gi[t] * lnr
+            af_re[t] = gr[t] * lfr - gi[t] * lfi
+            af_im[t] = gr[t] * lfi + gi[t] * lfr
+        lmr = lam_re[q0:q1]
+        lmi = lam_im[q0:q1]
         for t in range(nb):      # (few streams per loop: they prefetch)
-            cw_re[t] = vn0 * wr0[t] + vn1 * wr1[t] + vn2 * wr2[t] + vn3 * wr3[t]
-            cw_im[t] = vn0 * wi0[t] + vn1 * wi1[t] + vn2 * wi2[t] + vn3 * wi3[t]
-        for t in range(nb):
-            cv_re[t] = vp0 * vr0[t] + vp1 * vr1[t] + vp2 * vr2[t] + vp3 * vr3[t]
-            cv_im[t] = vp0 * vi0[t] + vp1 * vi1[t] + vp2 * vi2[t] + vp3 * vi3[t]
+            wr = vn0 * rr0[t] + vn1 * rr1[t] + vn2 * rr2[t] + vn3 * rr3[t]
+            wi = vn0 * ri0[t] + vn1 * ri1[t] + vn2 * ri2[t] + vn3 * ri3[t]
+            pr = vp0 * rr0[t] + vp1 * rr1[t] + vp2 * rr2[t] + vp3 * rr3[t]
+            pi = vp0 * ri0[t] + vp1 * ri1[t] + vp2 * ri2[t] + vp3 * ri3[t]
+            cw_re[t] = wr
+            cw_im[t] = wi
+            cv_re[t] = lmr[t] * pr - lmi[t] * pi
+            cv_im[t] = lmr[t] * pi + lmi[t] * pr
         er = e_re[q0:q1]
         ei = e_im[q0:q1]
-        hr = h_re[q0:q1]
-        hi = h_im[q0:q1]
         for j in range(n_prof):
             zr_j = wz_re[j, q0:q1]
             zi_j = wz_im[j, q0:q1]
@@ -526,12 +540,10 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
             nj = n_c[j]
             fj = f_c[j]
             for t in range(nb):
-                pr = nj * ln_re[t] + fj * lf_re[t]
-                pi = nj * ln_im[t] + fj * lf_im[t]
                 zr = zr_j[t]
                 zi = zi_j[t]
-                nr = er[t] * zr - ei[t] * zi + hr[t] * pr - hi[t] * pi
-                ni = er[t] * zi + ei[t] * zr + hr[t] * pi + hi[t] * pr
+                nr = er[t] * zr - ei[t] * zi + nj * an_re[t] + fj * af_re[t]
+                ni = er[t] * zi + ei[t] * zr + nj * an_im[t] + fj * af_im[t]
                 zr_j[t] = nr
                 zi_j[t] = ni
                 sw += cw_re[t] * nr - cw_im[t] * ni

@@ -223,7 +223,7 @@ def _element_tables(dofs, cm, dt):
     For the element with DOFs ``d`` (4 of them) and the end-of-step weight
     ``G1 = (e^{lam dt} - 1 - lam dt) / (lam^2 dt)`` of each complex mode,
     ``Gw[j, l] = sum_q weight_q Re(G1_q Rw[d_j, q] Lin[d_l, q])`` (and
-    ``Gv`` with the velocity output ``Rv``): contracted with the shape
+    ``Gv`` with the velocity output ``lam Rw``): contracted with the shape
     functions they give the rail displacement / rotation velocity at the
     wheel per unit force or moment applied there during the step.
 
@@ -239,9 +239,10 @@ def _element_tables(dofs, cm, dt):
     wg = cm.weight * g1
     ok = (uniq >= 0)[:, :, None]
     L = np.where(ok, cm.Lin[uniq], 0.0)          # (n_el, 4, k)
-    Rw = np.where(ok, cm.Rw[uniq], 0.0)
-    Rv = np.where(ok, cm.Rv[uniq], 0.0)
-    Gw = np.einsum("ejq,elq,q->ejl", Rw, L, wg).real
-    Gv = np.einsum("ejq,elq,q->ejl", Rv, L, wg).real
+    Lt = L.transpose(0, 2, 1)                    # (n_el, k, 4)
+    # batched products (BLAS), Rv = lam Rw: the velocity output
+    Rw = np.where(ok, cm.Rw[uniq], 0.0) * wg     # (n_el, 4, k)
+    Gw = np.matmul(Rw, Lt).real
+    Gv = np.matmul(Rw * lam, Lt).real
     return (np.ascontiguousarray(elem.ravel()), np.ascontiguousarray(Gw),
             np.ascontiguousarray(Gv))
