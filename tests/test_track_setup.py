@@ -50,8 +50,8 @@ def test_refined_modes_are_the_dense_ones(track):
     u = spla.spsolve(model.K.tocsc(), model.load_vector(x, 1e5))
     v = np.zeros_like(u)
     z_f, z_d = fast.start(model, u, v), dense.start(model, u, v)
-    w_f = (fast.Rw_weighted @ z_f).real
-    w_d = (dense.Rw_weighted @ z_d).real
+    w_f = ((fast.Rw * fast.weight) @ z_f).real
+    w_d = ((dense.Rw * dense.weight) @ z_d).real
     assert np.abs(w_f - u).max() < 1e-9 * np.abs(u).max()
     assert np.abs(w_d - u).max() < 1e-6 * np.abs(u).max()
 

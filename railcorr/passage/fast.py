@@ -105,7 +105,7 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     wz1 = cm.weight * (e * z0 + g0m1 * (cin @ cm.Lin[dd]))
     g = cm.weight * h
     w0 = float(np.where(free, S.nw[0], 0.0)
-               @ (cm.Rw_weighted[dd] @ z0).real)
+               @ ((cm.Rw[dd] * cm.weight) @ z0).real)
     elem, Gw, Gv = _element_runs(S, cm)
     path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs, nw=S.nw,
                  npsi=S.npsi, g_el=S.g_el)

@@ -10,7 +10,6 @@ instantaneous flexibility of each element the wheel crosses
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 from dataclasses import dataclass
 
@@ -29,12 +28,11 @@ class _ComplexModes:
     lam: np.ndarray      # (k,) eigenvalues kept (upper half-plane + real)
     weight: np.ndarray   # (k,) 2 for a conjugate pair, 1 for a real one
     Lin: np.ndarray      # (n_dof, k) input: z' = lam z + Lin[dof] . force
-    Rw: np.ndarray       # (n_dof, k) displacement output
-    Rv: np.ndarray       # (n_dof, k) velocity output
+    Rw: np.ndarray       # (n_dof, k) displacement output (the velocity
+                         # output is lam Rw: the eigenvector's velocity
+                         # part is lam times its displacement part)
     Vinv: np.ndarray     # (k, 2 m) modal state -> complex-mode state
                          # (None when refined: see start)
-    Rw_weighted: np.ndarray  # Rw * weight (the kernel's outputs)
-    Rv_weighted: np.ndarray
     g_res_x: np.ndarray  # positions in one bay for the residual flexibility
     g_res: np.ndarray    # (3, n) residual static flexibility there:
                          # w/force (m/N), psi/force = w/moment (1/N),
@@ -43,14 +41,6 @@ class _ComplexModes:
     n_modes: int
     method: str = "dense"  # how the damped problem was solved
     shapes: np.ndarray = None  # (n_dof, m) the undamped modes (dense)
-
-    def __reduce__(self):
-        # shipped to workers (railcorr.growth): the weighted outputs are
-        # rebuilt there (an exact product) instead of travelling
-        state = {f.name: getattr(self, f.name)
-                 for f in dataclasses.fields(self)
-                 if f.name not in ("Rw_weighted", "Rv_weighted")}
-        return (_rebuild, (state,))
 
     def start(self, model, u0, v0):
         """The complex-mode state of the track state ``(u0, v0)``.
@@ -69,14 +59,6 @@ class _ComplexModes:
         return self.Vinv @ np.concatenate([mu0, mv0])
 
 
-def _rebuild(state):
-    """A :class:`_ComplexModes` from its pickled state."""
-    return _ComplexModes(
-        Rw_weighted=np.ascontiguousarray(state["Rw"] * state["weight"]),
-        Rv_weighted=np.ascontiguousarray(state["Rv"] * state["weight"]),
-        **state)
-
-
 @functools.lru_cache(maxsize=8)
 def _modes(track: Track, f_max_hz: float):
     """:func:`railcorr.track.modes`, cached (``inf``: all of them)."""
@@ -88,7 +70,7 @@ def _dense(om2, Cm, phi):
 
     Returns the kept eigenvalues (upper half-plane and real), their weights
     (2 for a conjugate pair, 1 for a real one), the input and output
-    matrices ``Lin``, ``Rw``, ``Rv`` in the FE DOFs and ``Vinv`` (rows of
+    matrices ``Lin``, ``Rw`` in the FE DOFs and ``Vinv`` (rows of
     the inverse eigenvector matrix, over the modal state).
     """
     m = om2.size
@@ -108,8 +90,7 @@ def _dense(om2, Cm, phi):
         keep = np.ones(2 * m, bool)
         weight = np.ones(2 * m)
     Lin = (Vinv[keep][:, m:] @ phi.T).T          # (n_dof, k)
-    return (lam[keep], weight, Lin, phi @ V[:m, keep], phi @ V[m:, keep],
-            Vinv[keep])
+    return lam[keep], weight, Lin, phi @ V[:m, keep], Vinv[keep]
 
 
 #: How :func:`complex_modes` solves the damped problem of all modes.
@@ -180,10 +161,10 @@ def _complex_modes(track, f_max_hz, method):
         lam, X, real = found
         weight = np.where(real, 1.0, 2.0)
         Lin = X                      # scaled: X^T (2 lam M + C) X = 1
-        Rw, Rv = X, X * lam
+        Rw = X
         Vinv = None                  # start() works in the FE DOFs
     else:
-        lam, weight, Lin, Rw, Rv, Vinv = _dense(
+        lam, weight, Lin, Rw, Vinv = _dense(
             om2, phi.T @ (model.C @ phi), phi)
     # residual static flexibility at the contact point, over one bay
     s = track.sleeper.spacing
@@ -206,11 +187,8 @@ def _complex_modes(track, f_max_hz, method):
     return _ComplexModes(lam=lam, weight=weight,
                          Lin=np.ascontiguousarray(Lin),
                          Rw=np.ascontiguousarray(Rw),
-                         Rv=np.ascontiguousarray(Rv),
                          Vinv=(None if Vinv is None
                                else np.ascontiguousarray(Vinv)),
-                         Rw_weighted=np.ascontiguousarray(Rw * weight),
-                         Rv_weighted=np.ascontiguousarray(Rv * weight),
                          g_res_x=xr - xc, g_res=np.ascontiguousarray(g_res),
                          spacing=s, n_modes=m,
                          method="refined" if found is not None else "dense",
