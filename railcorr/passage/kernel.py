@@ -244,10 +244,10 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
     scale_d = max(abs(d0), abs(d), 1e-9)
     n_d0, _ = _normal_law(d0, k_h, lin_load, tension)
     scale_f = max(mu * abs(n_guess), abs(f_guess), mu * abs(n_d0), 1.0)
+    n, dn = _normal_law(d, k_h, lin_load, tension)
+    g = gam0 + c_gn * n - c_g * f
+    fs, fg, fn = _creep(g, n, kc_unit, mu)
     for it in range(60):
-        n, dn = _normal_law(d, k_h, lin_load, tension)
-        g = gam0 + c_gn * n - c_g * f
-        fs, fg, fn = _creep(g, n, kc_unit, mu)
         r1 = d - d0 + c_n * n + c_nf * f
         r2 = f - fs
         err = abs(r1) / scale_d + abs(r2) / scale_f
@@ -262,16 +262,17 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
             break
         sd = (r1 * j22 - r2 * j12) / det
         sf = (j11 * r2 - j21 * r1) / det
-        # backtracking on the scaled residual
+        # backtracking on the scaled residual; the accepted point's law
+        # values are the next iteration's (not evaluated again)
         t = 1.0
         for _ in range(30):
             d_new = d - t * sd
             f_new = f - t * sf
-            n2, _ = _normal_law(d_new, k_h, lin_load, tension)
-            g2 = gam0 + c_gn * n2 - c_g * f_new
-            fs2, _, _ = _creep(g2, n2, kc_unit, mu)
-            e2 = (abs(d_new - d0 + c_n * n2 + c_nf * f_new) / scale_d
-                  + abs(f_new - fs2) / scale_f)
+            n, dn = _normal_law(d_new, k_h, lin_load, tension)
+            g = gam0 + c_gn * n - c_g * f_new
+            fs, fg, fn = _creep(g, n, kc_unit, mu)
+            e2 = (abs(d_new - d0 + c_n * n + c_nf * f_new) / scale_d
+                  + abs(f_new - fs) / scale_f)
             if e2 < err or t < 1e-6:
                 break
             t *= 0.5
