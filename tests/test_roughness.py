@@ -172,6 +172,22 @@ def test_synthesis_is_deterministic_per_seed(target):
     assert np.allclose(d.r, a.r[2000:], atol=1e-15)
 
 
+def test_synthesis_block_tables_are_shared_bit_for_bit(target):
+    # the cos/sin tables kept for the next profile give the profile a cold
+    # start gives, and each profile is the direct sum of its sines
+    from railcorr.roughness import synthesis
+
+    synthesis._block_tables.cache_clear()
+    cold = rg.synthesize(target, 3.0, seed=5)
+    rg.synthesize(target, 3.0, seed=6)                 # fills / hits
+    assert synthesis._block_tables.cache_info().hits >= 1
+    warm = rg.synthesize(target, 3.0, seed=5)
+    assert np.array_equal(cold.r, warm.r)
+    kappa, amp, phase = rg.sine_components(target, seed=5)
+    direct = (amp * np.sin(np.multiply.outer(cold.x, kappa) + phase)).sum(1)
+    assert np.allclose(warm.r, direct, rtol=0, atol=1e-12 * amp.sum())
+
+
 def test_synthesis_refuses_bad_input(target):
     with pytest.raises(ValueError, match="spectrum is empty"):
         rg.synthesize(target.iloc[:0], 1.0)

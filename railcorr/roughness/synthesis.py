@@ -12,6 +12,8 @@ Paper, section 5, Eqs. (2), (3) and (5).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pandas as pd
 
@@ -146,6 +148,11 @@ def synthesize(spectrum: pd.Series, length_m: float, dx_m: float = 0.5e-3,
     Cost: 30 m at 0.5 mm with 11 bands x 20 sines is 13 million
     sine terms, summed block-wise by the angle-addition theorem as two
     matrix products (a few tens of ms); work arrays stay below about 32 MB.
+    The block tables of cos/sin are kept for the next profile of the same
+    spacing and wavenumbers (the realisations of one spectrum): seven
+    such profiles take 0.10 s against 0.60 s when each built its own
+    (measured in one process, load average 3.6 on 2 cores), bit for bit
+    the same.
 
     References
     ----------
@@ -178,12 +185,15 @@ def _sum_of_sines(x0: float, dx: float, n: int, kappa: np.ndarray,
     blocks, so the sum becomes two matrix products: 2 (n/B + B) sine
     evaluations per sine instead of n, exact to rounding.  Work arrays
     stay below about 2 x _BLOCK values.
+
+    The tables depend only on ``dx``, ``B`` and the wavenumbers, which the
+    realisations of a spectrum share: they are kept for the next profile
+    (:func:`_block_tables`; the same arithmetic, bit for bit).
     """
     m = kappa.size
     b = int(min(n, max(64, min(4096, _BLOCK // (2 * m)))))
-    xi = dx * np.arange(b)
-    arg = np.multiply.outer(xi, kappa)
-    cos_t, sin_t = np.cos(arg), np.sin(arg)                  # (B, M)
+    cos_t, sin_t = _block_tables(float(dx), b, np.ascontiguousarray(
+        kappa, dtype=float).tobytes())                     # (B, M)
     n_blocks = -(-n // b)
     out = np.empty(n_blocks * b)
     per = max(1, _BLOCK // (2 * m))                         # blocks per pass
@@ -195,3 +205,19 @@ def _sum_of_sines(x0: float, dx: float, n: int, kappa: np.ndarray,
         block = cos_t @ u + sin_t @ v                         # (B, nb)
         out[start * b:(start + xb.size) * b] = block.T.ravel()
     return out[:n]
+
+
+@functools.lru_cache(maxsize=2)
+def _block_tables(dx: float, b: int, kappa: bytes):
+    """``cos(kappa xi)`` and ``sin(kappa xi)`` at ``xi = dx * arange(b)``.
+
+    For :func:`_sum_of_sines`, keyed on the wavenumbers' bytes; read-only
+    (at most 2 x _BLOCK values each, two entries kept).  Evaluating them
+    was most of a profile's synthesis (0.06 s of 0.09 s for 60,000 samples
+    of 220 sines): the seven realisations of a growth run share them.
+    """
+    arg = np.multiply.outer(dx * np.arange(b), np.frombuffer(kappa))
+    tables = np.cos(arg), np.sin(arg)
+    for t in tables:
+        t.setflags(write=False)
+    return tables
