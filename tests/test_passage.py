@@ -350,6 +350,89 @@ def test_passages_in_one_loop_equal_single_passages_with_switches(options):
     assert not np.array_equal(many[0].wear_depth, many[1].wear_depth)
 
 
+def _direct_filter_tables(profile, x0, taper, x, a_grid):
+    """The patch-filter tables of one profile as the passage made them
+    before they were batched: the taper, ``numpy.correlate`` with each
+    semi-axis's weights, and the 4-point Lagrange gather-and-sum."""
+    s = np.clip((profile.x - x0) / taper, 0.0, 1.0)
+    r = profile.r * (0.5 - 0.5 * np.cos(np.pi * s))
+    dx = profile.dx
+    k_max = int(np.ceil(a_grid.max() / dx)) + 2
+    i0 = int(np.floor((x[0] - profile.x[0]) / dx)) - 2
+    i1 = int(np.floor((x[-1] - profile.x[0]) / dx)) + 4
+    seg = r[i0 - k_max:i1 + k_max]
+    ximp = dx * np.arange(-2 * k_max - 2, 2 * k_max + 3)
+    impulse = rough.Profile(x=ximp, r=(np.abs(ximp) < 0.5 * dx) * 1.0)
+    offsets = dx * np.arange(-k_max, k_max + 1)
+    rf = np.stack([np.correlate(seg, rough.patch_filter(impulse, -offsets, a),
+                                mode="valid") for a in a_grid], axis=1)
+    q = (x - profile.x[0]) / dx - i0
+    i = np.floor(q).astype(int)
+    t = (q - i)[:, None]
+    nodes = [rf[i - 1], rf[i], rf[i + 1], rf[i + 2]]
+    w0 = [-t * (t - 1) * (t - 2) / 6, (t + 1) * (t - 1) * (t - 2) / 2,
+          -(t + 1) * t * (t - 2) / 2, (t + 1) * t * (t - 1) / 6]
+    w1 = [-(3 * t**2 - 6 * t + 2) / 6, (3 * t**2 - 4 * t - 1) / 2,
+          -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6]
+    w2 = [-(t - 1), 3 * t - 2, -(3 * t - 1), t]
+    return [sum(wk * nk for wk, nk in zip(w, nodes)) / scale
+            for w, scale in ((w0, 1.0), (w1, dx), (w2, dx * dx))]
+
+
+def test_batched_filter_tables_equal_the_direct_per_profile_ones():
+    """The filter tables of a batch (one FFT correlation over the stack of
+    profiles and semi-axes, one sparse Lagrange product) are the direct
+    per-profile arithmetic within 1e-12 of each table's largest value, and
+    a profile's tables do not depend on the batch (bit for bit)."""
+    from railcorr.passage import setup
+
+    profs = [_rough(TRACK), _rough(TRACK, seed=5, scale=3.0), _smooth(TRACK)]
+    speed = WHEEL.nominal_speed
+    batch = setup._prepare(TRACK, WHEEL, profs, speed, params.CONTACT, SHORT)
+    x_start, _ = passage.evaluation_window(TRACK, SHORT)
+    bay = TRACK.sleeper.spacing
+    x0 = x_start - SHORT.run_in_bays * bay
+    for j, prof in enumerate(profs):
+        direct = _direct_filter_tables(prof, x0, SHORT.taper_bays * bay,
+                                       batch.x, batch.a_grid)
+        for got, want in zip((batch.r_tab[j], batch.r1_tab[j],
+                              batch.r2_tab[j]), direct):
+            scale = max(np.abs(want).max(), 1e-300)
+            assert np.abs(got - want).max() <= 1e-12 * scale
+    assert np.all(batch.r_tab[2] == 0.0)
+    assert np.abs(batch.r_tab[1]).max() > 2 * np.abs(batch.r_tab[0]).max()
+    one = setup._prepare(TRACK, WHEEL, profs[1:2], speed, params.CONTACT,
+                         SHORT)
+    for name in ("r_tab", "r1_tab", "r2_tab"):
+        np.testing.assert_array_equal(getattr(one, name)[0],
+                                      getattr(batch, name)[1])
+
+
+def test_lagrange4_is_exact_for_a_cubic_and_refuses_outside_nodes():
+    from railcorr.passage import envelope
+
+    dx = 0.5e-3
+    xg = dx * np.arange(40)
+    values = np.stack([xg ** 3 - 2 * xg, 3 * xg ** 2], axis=1)
+    s = np.linspace(1.0, 36.9, 57)
+    v, d1, d2 = envelope.lagrange4(values, s, dx)
+    xq = dx * s
+    np.testing.assert_allclose(v[:, 0], xq ** 3 - 2 * xq, rtol=0,
+                               atol=1e-15)
+    np.testing.assert_allclose(d1[:, 0], 3 * xq ** 2 - 2, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(d2[:, 0], 6 * xq, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(d1[:, 1], 6 * xq, rtol=0, atol=1e-9)
+    # block-diagonal: two stacked sets give each one's rows in turn
+    ops = envelope.lagrange4_operators(s, 40, dx, blocks=2)
+    both = ops[1] @ np.concatenate([values, 2 * values])
+    np.testing.assert_array_equal(both[:s.size], d1)
+    np.testing.assert_array_equal(both[s.size:], 2 * d1)   # exact scaling
+    with pytest.raises(ValueError, match=r"s must lie in \[1, m - 2\)"):
+        envelope.lagrange4(values, [0.5, 2.0], dx)
+    with pytest.raises(ValueError, match=r"s must lie in"):
+        envelope.lagrange4(values, [38.0], dx)
+
+
 def test_passages_in_one_loop_refuse_bad_profiles():
     with pytest.raises(TypeError, match="profiles"):
         passage.simulate_many(TRACK, WHEEL, _smooth(TRACK), numerics=SHORT)

@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 import pandas as pd
-from scipy import optimize
+from scipy import optimize, sparse
 
 from railcorr import checks
 
@@ -44,8 +44,8 @@ except ImportError:  # pragma: no cover
     def _njit(f):
         return f
 
-__all__ = ["rolling_envelope", "lagrange4", "sine_bridge_half_width",
-           "bridged_gaps", "contact_maps"]
+__all__ = ["rolling_envelope", "lagrange4", "lagrange4_operators",
+           "sine_bridge_half_width", "bridged_gaps", "contact_maps"]
 
 
 def lagrange4(values, s, dx=1.0):
@@ -65,21 +65,70 @@ def lagrange4(values, s, dx=1.0):
     v, d1, d2 : numpy.ndarray, shape (n,) or (n, c)
         On nodes ``i-1 .. i+2`` around ``i = floor(s)``.  Errors O(dx^4),
         O(dx^3), O(dx^2) for a smooth profile.
+
+    Notes
+    -----
+    Applied as the sparse matrices of :func:`lagrange4_operators` (four
+    weights a row, summed in node order: the same arithmetic as the
+    gather-and-sum it replaced, bit for bit, without its (4, n, c) work
+    arrays).
     """
-    flat = values.ndim == 1
-    if flat:
-        values = values[:, None]
+    values = np.asarray(values, dtype=float)
+    return [op @ values for op in lagrange4_operators(s, values.shape[0],
+                                                      dx)]
+
+
+def lagrange4_operators(s, m, dx=1.0, blocks=1):
+    """The sparse matrices of :func:`lagrange4`: value, slope, curvature.
+
+    Row ``q`` holds the four weights of the nodes ``i-1 .. i+2`` around
+    ``i = floor(s[q])``; ``op @ values`` interpolates samples ``values``
+    (shape (m,) or (m, c)).  With ``blocks = P`` the matrices are block
+    diagonal, P copies along the diagonal: applied to P stacked sample
+    sets (shape (P m, c)) they give each set's rows in turn (shape
+    (P n, c)), the same arithmetic per set.
+
+    Parameters
+    ----------
+    s : numpy.ndarray, shape (n,)
+        Fractional sample indices, ``1 <= s < m - 2``.
+    m : int
+        Samples of one set.
+    dx : float
+        Grid spacing.
+    blocks : int
+        Sample sets stacked, >= 1.
+
+    Returns
+    -------
+    list of scipy.sparse.csr_matrix, shape (blocks n, blocks m)
+    """
     s = np.asarray(s, dtype=float)
+    m = int(m)
+    if s.ndim != 1:
+        raise ValueError(f"s must be 1-D, got shape {s.shape}")
+    if s.size and not (s.min() >= 1 and s.max() < m - 2):
+        raise ValueError(
+            f"s must lie in [1, m - 2) = [1, {m - 2}) (four nodes around "
+            f"each), got [{s.min():.6g}, {s.max():.6g}]")
     i = np.floor(s).astype(np.intp)
-    t = (s - i)[:, None]
-    nodes = np.stack([values[i - 1], values[i], values[i + 1], values[i + 2]])
+    t = s - i
     w0 = np.stack([-t * (t - 1) * (t - 2) / 6, (t + 1) * (t - 1) * (t - 2) / 2,
-                   -(t + 1) * t * (t - 2) / 2, (t + 1) * t * (t - 1) / 6])
+                   -(t + 1) * t * (t - 2) / 2, (t + 1) * t * (t - 1) / 6],
+                  axis=1)
     w1 = np.stack([-(3 * t**2 - 6 * t + 2) / 6, (3 * t**2 - 4 * t - 1) / 2,
-                   -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6]) / dx
-    w2 = np.stack([-(t - 1), 3 * t - 2, -(3 * t - 1), t]) / dx**2
-    out = [np.einsum("kna,kn->na", nodes, wk[..., 0]) for wk in (w0, w1, w2)]
-    return [o[:, 0] for o in out] if flat else out
+                   -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6],
+                  axis=1) / dx
+    w2 = np.stack([-(t - 1), 3 * t - 2, -(3 * t - 1), t], axis=1) / dx**2
+    # int32 indices where they fit (scipy's own choice; no conversion)
+    index = np.int32 if 4 * blocks * max(m, s.size) < 2 ** 31 else np.intp
+    cols = (i[:, None] + np.arange(-1, 3)).astype(index)  # (n, 4), node order
+    cols = (cols[None] + (m * np.arange(blocks, dtype=index))[:, None, None]
+            ).ravel()
+    ptr = 4 * np.arange(blocks * s.size + 1, dtype=index)
+    shape = (blocks * s.size, blocks * m)
+    return [sparse.csr_matrix((np.tile(w.ravel(), blocks), cols, ptr),
+                              shape=shape) for w in (w0, w1, w2)]
 
 
 @_njit

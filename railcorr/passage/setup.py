@@ -17,11 +17,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse.linalg as spla
+from scipy import signal
 
 from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
-from railcorr.passage.envelope import lagrange4, rolling_envelope
+from railcorr.passage.envelope import lagrange4_operators, rolling_envelope
 from railcorr.passage.kernel import _HertzTables, _PatchRoughness, _Wheel
 from railcorr.passage.settings import (_check_time_step, contact_period,
                                        evaluation_window)
@@ -142,16 +143,30 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
     a_grid = a_static * np.array([0.02, 0.2, 0.4, 0.55, 0.7, 0.8, 0.9, 1.0,
                                   1.1, 1.2, 1.3, 1.45, 1.6, 1.8, 2.1, 2.5])
     need_lo, need_hi = x[0] - a_grid[-1] - 2e-3, x[-1] + a_grid[-1] + 2e-3
-    tabs = np.empty((3, len(profiles), x.size, a_grid.size))
-    for j, profile in enumerate(profiles):
-        rp = _taper(profile, x0, numerics.taper_bays * s)
-        if rp.x[0] > need_lo or rp.x[-1] < need_hi:
+    for profile in profiles:
+        if profile.x[0] > need_lo or profile.x[-1] < need_hi:
             raise ValueError(
-                f"profile covers [{rp.x[0]:.4f}, {rp.x[-1]:.4f}] m but the "
-                f"passage needs [{need_lo:.4f}, {need_hi:.4f}] m (run-in, "
-                "evaluated bays, run-out and the patch half-length)")
-        _filter_tables(rp, x, a_grid, numerics.contact_geometry,
-                       wheelset.wheel_radius, out=tabs[:, j])
+                f"profile covers [{profile.x[0]:.4f}, {profile.x[-1]:.4f}] m "
+                f"but the passage needs [{need_lo:.4f}, {need_hi:.4f}] m "
+                "(run-in, evaluated bays, run-out and the patch half-length)")
+    # the profiles on one grid (a growth step's realisations: all) share
+    # the taper, the filter weights and the interpolation: one stack
+    groups = _shared_grids(profiles)
+    tabs = None
+    for who in groups:
+        grid = profiles[who[0]].x
+        fade = _taper_weights(grid, x0, numerics.taper_bays * s)
+        rs = np.stack([profiles[j].r * fade for j in who])
+        got = _filter_tables_many(grid[0], profiles[who[0]].dx, rs, x, a_grid,
+                                  numerics.contact_geometry,
+                                  wheelset.wheel_radius)
+        if len(groups) == 1:
+            tabs = got
+        else:
+            if tabs is None:
+                tabs = np.empty((3, len(profiles), x.size, a_grid.size))
+            for t, g in zip(tabs, got):
+                t[who] = g
     r_tab, r1_tab, r2_tab = tabs
 
     k0, dk, ta, tb, tch, tc11 = _hertz_tables(wheelset, contact,
@@ -192,18 +207,44 @@ def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None,
                    out=None):
     """Patch-filtered roughness, slope and curvature along the wheel path.
 
+    One profile's tables (:func:`_filter_tables_many`, which a passage
+    uses for all its profiles at once).
+
+    Returns
+    -------
+    r, r1, r2 : numpy.ndarray, shape (x.size, a_grid.size)
+        Filtered roughness (m), slope (-) and curvature (1/m); written into
+        ``out`` (shape (3, x.size, a_grid.size)) when given.
+    """
+    tabs = [t[0] for t in _filter_tables_many(
+        float(profile.x[0]), profile.dx, np.asarray(profile.r)[None], x,
+        np.asarray(a_grid, dtype=float), geometry, radius)]
+    if out is None:
+        return tabs
+    for t, o in zip(tabs, out):
+        o[...] = t
+    return out
+
+
+def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
+                        radius=None):
+    """Patch-filtered roughness, slope and curvature of profiles on one grid.
+
     For each patch semi-axis of ``a_grid`` the filter of
-    :func:`railcorr.roughness.patch_filter` is applied on the profile's own
-    grid -- there it is a fixed set of weights, obtained from
-    ``patch_filter`` itself applied to a unit impulse, so the definition is
-    shared.
+    :func:`railcorr.roughness.patch_filter` is applied on the profiles'
+    shared grid -- there it is a fixed set of weights
+    (:func:`_patch_weights`, obtained from ``patch_filter`` itself applied
+    to a unit impulse, so the definition is shared), correlated with every
+    profile at once by FFT (``scipy.signal.oaconvolve`` over the stack of
+    profiles and semi-axes; within 1e-15 of the largest filtered value of
+    the direct correlation ``numpy.correlate`` of each profile and weight).
 
     ``geometry="linearised"`` (the default, docs/model.md §9): the result
     is carried to the wheel positions by 4-point (cubic) Lagrange
-    interpolation (:func:`railcorr.passage.envelope.lagrange4`), which
-    also gives the slope and the curvature (errors O(dx^4), O(dx^3),
-    O(dx^2) for the smooth filtered profile): all three at the wheel
-    centre.
+    interpolation (:func:`railcorr.passage.envelope.lagrange4_operators`,
+    one sparse product for the whole stack), which also gives the slope
+    and the curvature (errors O(dx^4), O(dx^3), O(dx^2) for the smooth
+    filtered profile): all three at the wheel centre.
 
     ``geometry="envelope"``: the wheel of ``radius`` rolls over each
     filtered profile (:func:`railcorr.passage.envelope.rolling_envelope`).
@@ -218,46 +259,89 @@ def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None,
     on); a rigid circle is rolled over that surface, not over the raw
     samples, which no patch of finite size follows.
 
+    Parameters
+    ----------
+    grid_x0, dx : float, m
+        First sample and spacing of the profiles' grid.
+    rs : numpy.ndarray, shape (n_profiles, n_samples), m
+        The (tapered) roughness of each profile on that grid.
+    x : numpy.ndarray, m
+        Wheel positions.
+    a_grid : numpy.ndarray, m
+        Patch semi-axes of the table.
+    geometry : {"linearised", "envelope"}
+    radius : float, m
+        Wheel radius (the envelope).
+
     Returns
     -------
-    r, r1, r2 : numpy.ndarray, shape (x.size, a_grid.size)
-        Filtered roughness (m), slope (-) and curvature (1/m); written into
-        ``out`` (shape (3, x.size, a_grid.size)) when given.
+    r, r1, r2 : numpy.ndarray, shape (n_profiles, x.size, a_grid.size)
+        Filtered roughness (m), slope (-) and curvature (1/m), C-contiguous.
     """
-    dx = profile.dx
+    n_prof, n_r = rs.shape
     k_max = int(np.ceil(a_grid.max() / dx)) + 2
-    i0 = int(np.floor((x[0] - profile.x[0]) / dx)) - 2
-    i1 = int(np.floor((x[-1] - profile.x[0]) / dx)) + 4
-    if i0 - k_max < 0 or i1 + k_max > profile.x.size:
+    i0 = int(np.floor((x[0] - grid_x0) / dx)) - 2
+    i1 = int(np.floor((x[-1] - grid_x0) / dx)) + 4
+    if i0 - k_max < 0 or i1 + k_max > n_r:
         raise ValueError("profile too short for the patch filter near the "
                          "ends of the wheel path")
     if geometry == "envelope":
         # the contact point may lie ahead of or behind the wheel: filter as
         # far as the profile allows (beyond, the window is cut: the ends of
         # the path are in the tapered run-in and the run-out)
-        i0, i1 = k_max, profile.x.size - k_max
-    seg = profile.r[i0 - k_max:i1 + k_max]
+        i0, i1 = k_max, n_r - k_max
+    seg = rs[:, i0 - k_max:i1 + k_max]
+    w = _patch_weights(float(dx), k_max, tuple(float(a) for a in a_grid))
+    # rf[p, i, j] = sum_k seg[p, i + k] w[j, k]: a correlation, by FFT
+    rf = signal.oaconvolve(seg[:, :, None], w.T[None, ::-1, :],
+                           mode="valid", axes=1)      # (n_prof, i1 - i0, n_a)
+    if geometry == "envelope":
+        x_rf = grid_x0 + dx * i0
+        tabs = np.empty((3, n_prof, x.size, a_grid.size))
+        for p in range(n_prof):
+            for j in range(a_grid.size):
+                t = rolling_envelope(rf[p, :, j], dx, x, radius, x0=x_rf)
+                for q, row in enumerate((0, 2, 3)):
+                    tabs[q, p, :, j] = t[row]
+        return tuple(tabs)
+    # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position:
+    # block-diagonal over the profiles, one product per table
+    ops = lagrange4_operators((x - grid_x0) / dx - i0, rf.shape[1], dx,
+                              blocks=n_prof)
+    flat = rf.reshape(n_prof * rf.shape[1], a_grid.size)
+    return tuple((op @ flat).reshape(n_prof, x.size, a_grid.size)
+                 for op in ops)
+
+
+@functools.lru_cache(maxsize=16)
+def _patch_weights(dx, k_max, a_grid):
+    """The weights of :func:`railcorr.roughness.patch_filter` on a grid.
+
+    Row ``j``: the weight of the profile sample at offset ``k dx``
+    (``k = -k_max .. k_max``) in the filtered value at 0 for the semi-axis
+    ``a_grid[j]``; from ``patch_filter`` applied to a unit impulse.  Kept
+    per (dx, k_max, a_grid) (the passages of a growth run share them);
+    read-only.
+    """
     ximp = dx * np.arange(-2 * k_max - 2, 2 * k_max + 3)
     impulse = rough.Profile(x=ximp, r=(np.abs(ximp) < 0.5 * dx).astype(float))
     offsets = dx * np.arange(-k_max, k_max + 1)
-    rf = np.empty((i1 - i0, a_grid.size))
-    for j, a in enumerate(a_grid):
-        # weight of the profile sample at offset +k dx for a query at 0
-        w = rough.patch_filter(impulse, -offsets, a)
-        rf[:, j] = np.correlate(seg, w, mode="valid")
-    if geometry == "envelope":
-        x_rf = profile.x[0] + dx * i0
-        tabs = [rolling_envelope(rf[:, j], dx, x, radius, x0=x_rf)
-                for j in range(a_grid.size)]
-        tabs = [np.column_stack([t[q] for t in tabs]) for q in (0, 2, 3)]
-    else:
-        # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
-        tabs = lagrange4(rf, (x - profile.x[0]) / dx - i0, dx)
-    if out is None:
-        return tabs
-    for t, o in zip(tabs, out):
-        o[...] = t
-    return out
+    w = np.array([rough.patch_filter(impulse, -offsets, a) for a in a_grid])
+    w.setflags(write=False)
+    return w
+
+
+def _shared_grids(profiles):
+    """The indices of ``profiles`` grouped by grid (equal ``x``), in order."""
+    groups = []
+    for j, profile in enumerate(profiles):
+        for who in groups:
+            if np.array_equal(profiles[who[0]].x, profile.x):
+                who.append(j)
+                break
+        else:
+            groups.append([j])
+    return groups
 
 
 @functools.lru_cache(maxsize=1024)
@@ -318,13 +402,13 @@ def element_flexibility(model, x):
     return out
 
 
-def _taper(profile, x0, length):
-    """The profile with its roughness faded in from ``x0`` over ``length``."""
+def _taper_weights(x, x0, length):
+    """The fade-in of the roughness at ``x``: 0 before ``x0``, a raised
+    cosine over ``length``, 1 beyond (1 everywhere for ``length <= 0``)."""
     if length <= 0:
-        return profile
-    s = np.clip((profile.x - x0) / length, 0.0, 1.0)
-    w = 0.5 - 0.5 * np.cos(np.pi * s)
-    return rough.Profile(x=profile.x, r=profile.r * w)
+        return np.ones(x.size)
+    s = np.clip((x - x0) / length, 0.0, 1.0)
+    return 0.5 - 0.5 * np.cos(np.pi * s)
 
 
 def _quasi_static_start(S: _Setup, model):
