@@ -2,11 +2,18 @@
 
 Prints the wall time of one year of passenger traffic (7 realisations, 20
 evaluated bays, one step: the seven passages in one compiled loop,
-:func:`railcorr.passage.simulate_many`) run serially, as a multiple of one
-passage (target: at most 3) and split between the passages and the rest,
-and through a process pool over the machine's cores; each worker process
-builds the track's complex modes once (a fixed cost per process, printed
-separately); and the peak memory (target: < 1 GB per worker).
+:func:`railcorr.passage.simulate_many`) run serially (best of 3), as a
+multiple of one passage (target: at most 3), split into the kernel (the
+passages' time loop: ``diagnostics["loop_s"]``, the fast solver's
+:func:`railcorr.passage.fast._run_fast` with its start state and element
+tables), the per-profile set-up and wear (the rest of the passages' own
+time: filter tables, Hertz tables, wear deposit) and the growth scheme's
+rest (synthesis, band spectra, bookkeeping), each in seconds and as a
+multiple of one passage; then through a process pool over the machine's
+cores, where each worker process builds the track's complex modes once (a
+fixed cost per process, printed separately); the peak memory (target:
+< 1 GB per worker) and the load average the figures were taken at (the
+machine is shared: compare runs at similar load).
 
 ``--years`` instead runs the site's 22 years at full fidelity
 (:data:`railcorr.years.RUNS` ``["04_site_22yr"]``: 7 realisations x 20
@@ -32,13 +39,15 @@ def _peak_mb():
     return own / 1024.0, kids / 1024.0
 
 
-def _kernel_s(g):
-    """The passages' own wall time summed over a growth run's steps."""
-    return sum(d.get("passage_s", 0.0) for real in g.diagnostics
-               for d in real)
+def _split(g):
+    """A growth run's passages split: (own time, time loop), s, summed over
+    its steps and realisations (each passage holds its batch's share)."""
+    diags = [d for real in g.diagnostics for d in real]
+    return (sum(d.get("passage_s", 0.0) for d in diags),
+            sum(d.get("loop_s", 0.0) for d in diags))
 
 
-def one_year():
+def one_year(repeat=3):
     from railcorr import roughness as rough
 
     track = params.SILENT_TRACK
@@ -50,28 +59,46 @@ def one_year():
     wheel = params.PASSENGER_TRAFFIC.wheelset
     speed = params.PASSENGER_TRAFFIC.speed_kmh
     passage.simulate(track, wheel, prof, speed_kmh=speed)   # compile
-    one = min(passage.simulate(track, wheel, prof, speed_kmh=speed)
-              .diagnostics["total_s"] for _ in range(3))
+    runs = [passage.simulate(track, wheel, prof, speed_kmh=speed).diagnostics
+            for _ in range(repeat)]
+    d1 = min(runs, key=lambda d: d["total_s"])
+    one = d1["total_s"]
     kw = dict(n_realisations=7, numerics=passage.Numerics(), progress=False)
-    t0 = time.perf_counter()
-    g = growth.grow(track, params.PASSENGER_TRAFFIC, executor="serial", **kw)
-    t_serial = time.perf_counter() - t0
-    kernel = _kernel_s(g)
+    growth.grow(track, params.PASSENGER_TRAFFIC, executor="serial", **kw)
+    best = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        g = growth.grow(track, params.PASSENGER_TRAFFIC, executor="serial",
+                        **kw)
+        wall = time.perf_counter() - t0
+        if best is None or wall < best[0]:
+            best = (wall, *_split(g))
+    t_serial, own, loop = best
+    load = os.getloadavg()
     t0 = time.perf_counter()
     growth.grow(track, params.PASSENGER_TRAFFIC, executor="process", **kw)
     t_pool = time.perf_counter() - t0
-    own, kids = _peak_mb()
+    mem, kids = _peak_mb()
+
+    def line(label, sec):
+        print(f"  {label:<38s}{sec:6.2f} s = {sec / one:4.1f} x one passage")
+
     print(f"track modes (once per process)          {t_modes:6.1f} s")
-    print(f"one passage (best of 3)                 {one:6.2f} s")
-    print("one year, passenger, 7 realisations (one batched loop):")
-    print(f"  serial (modes already built)          {t_serial:6.1f} s "
-          f"= {t_serial / one:.1f} x one passage (target <= 3 x)")
-    print(f"    passages (set-up, kernel, wear)     {kernel:6.1f} s")
-    print(f"    the rest (synthesis, spectra)       {t_serial - kernel:6.1f} s")
-    print(f"  process pool, {os.cpu_count()} workers (incl. their "
-          f"modes) {t_pool:6.1f} s")
-    print(f"peak memory: this process {own:.0f} MB, a worker {kids:.0f} MB "
+    print(f"one passage (best of {repeat})                 {one:6.2f} s "
+          f"(set-up {d1['prepare_s']:.2f} s, time loop {d1['loop_s']:.2f} s)")
+    print(f"one year, passenger, 7 realisations (one batched loop), serial, "
+          f"best of {repeat}:")
+    print(f"  {'total (modes already built)':<38s}{t_serial:6.2f} s = "
+          f"{t_serial / one:4.1f} x one passage (target <= 3 x)")
+    line("  kernel (the 7 rails' time loop)", loop)
+    line("  per-profile set-up and wear", own - loop)
+    line("  the rest (synthesis, spectra, ...)", t_serial - own)
+    print(f"process pool, {os.cpu_count()} workers (incl. their modes)  "
+          f"{t_pool:6.1f} s")
+    print(f"peak memory: this process {mem:.0f} MB, a worker {kids:.0f} MB "
           "(target < 1 GB per worker)")
+    print(f"load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on "
+          f"{os.cpu_count()} cores (shared machine: compare at similar load)")
 
 
 def site_years():

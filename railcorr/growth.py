@@ -191,9 +191,13 @@ class _Setup:
     is applied.
     """
 
-    def __init__(self, track, spectrum, seed, numerics, n_per_band):
-        prof = rough.synthesize(spectrum, length_m=track.length, seed=seed,
-                                n_per_band=n_per_band)
+    def __init__(self, track, spectrum, seed, numerics, n_per_band,
+                 profile=None):
+        # profile: the one synthesize gives for seed, made already
+        # (with the other realisations', rough.synthesize_many)
+        prof = profile if profile is not None else rough.synthesize(
+            spectrum, length_m=track.length, seed=seed,
+            n_per_band=n_per_band)
         dx = prof.dx
         if abs(numerics.wear_dx - dx) > 1e-9 * dx:
             raise ValueError("Numerics.wear_dx must equal the profile spacing "
@@ -236,6 +240,16 @@ class _Setup:
     def wear_window(self, depth):
         return rough.Profile(x=self.x[self.i0:self.i0 + self.n].copy(),
                              r=depth[self.edge:self.edge + self.n].copy())
+
+
+def _levels(setups, lam_min, lam_max, rs=None):
+    """Each realisation's band levels over its analysed window (of
+    ``rs[i]`` if given, else its rail), in one transform
+    (:func:`railcorr.roughness.band_levels_many`: :meth:`_Setup.levels`
+    of each, bit for bit)."""
+    rs = [None] * len(setups) if rs is None else rs
+    return rough.band_levels_many([s.window(r) for s, r in zip(setups, rs)],
+                                  lambda_min_m=lam_min, lambda_max_m=lam_max)
 
 
 def _drawn(traffic, table):
@@ -305,8 +319,11 @@ def _batch_depths(args):
         diag = {k: int(v) for k, v in res.diagnostics.items()
                 if k.endswith(("_steps", "_table", "_reversals"))}
         diag["passage_steps"] = int(res.diagnostics["steps"])
-        # wall time: the batch's share
+        # wall times: the batch's share of the whole passage, of its
+        # set-up and of its time loop (railcorr.passage.simulate_many)
         diag["passage_s"] = float(res.diagnostics["total_s"])
+        diag["prepare_s"] = float(res.diagnostics["prepare_s"])
+        diag["loop_s"] = float(res.diagnostics["loop_s"])
         parts.append((scale * res.wear_depth[:m], diag))
     return parts
 
@@ -586,9 +603,12 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                adaptive, max_step_db, validity, keep_profiles, progress,
                record):
     """The step-synchronous growth loop behind :func:`grow`."""
-    setups = [_Setup(track, spectrum, seed + i, numerics, n_per_band)
-              for i in range(n_real)]
-    levels = [[s.levels(lam_min, lam_max)] for s in setups]
+    first = rough.synthesize_many(spectrum, track.length,
+                                  [seed + i for i in range(n_real)],
+                                  n_per_band=n_per_band)
+    setups = [_Setup(track, spectrum, seed + i, numerics, n_per_band, p)
+              for i, p in enumerate(first)]
+    levels = [[lv] for lv in _levels(setups, lam_min, lam_max)]
     profiles = [[s.window()] for s in setups]
     wears = [[] for _ in setups]
     diags = [[] for _ in setups]
@@ -607,11 +627,12 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
         for target in report[1:]:
             while t < target - 1e-9 * years:
                 if scheme == "resynthesis" and k > 0:
-                    for i, s in enumerate(setups):
-                        s.r = np.array(rough.synthesize(
-                            synth_input, length_m=track.length,
-                            seed=np.random.SeedSequence([seed + i, k]),
-                            n_per_band=n_per_band).r, dtype=float)
+                    new = rough.synthesize_many(
+                        synth_input, track.length,
+                        [np.random.SeedSequence([seed + i, k])
+                         for i in range(len(setups))], n_per_band=n_per_band)
+                    for s, p in zip(setups, new):
+                        s.r = np.array(p.r, dtype=float)
                 per_step = 1.0 if adaptive else years / n_steps
                 # the passages of this Euler update, shared by the
                 # realisations (new draws in every update); those of one
@@ -636,15 +657,16 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                 rates = [_resist(d, s, wear) for (d, _), s in zip(sums, setups)]
                 before = [lv[-1] for lv in levels]
                 if scheme == "resynthesis" and k > 0:
-                    before = [s.levels(lam_min, lam_max) for s in setups]
+                    before = _levels(setups, lam_min, lam_max)
                 if adaptive:
                     dt = target - t
                     if dt_prev is not None:
                         dt = min(dt, 2.0 * dt_prev)
                     mean0 = energy_mean(np.stack(before))
                     while True:
-                        after = [s.levels(lam_min, lam_max, s.worn(rt * dt))
-                                 for s, rt in zip(setups, rates)]
+                        after = _levels(setups, lam_min, lam_max,
+                                        [s.worn(rt * dt) for s, rt in
+                                         zip(setups, rates)])
                         change = np.abs(energy_mean(np.stack(after)) - mean0)
                         if change.max() <= max_step_db:
                             break
@@ -661,7 +683,8 @@ def _grow_sync(pool, track, traffic, spectrum, n_real, n_steps, years, seed,
                     dt, depths = years / n_steps, rates
                 for i, s in enumerate(setups):
                     s.r = s.worn(depths[i])
-                    lv = s.levels(lam_min, lam_max)
+                for i, (s, lv) in enumerate(zip(setups, _levels(
+                        setups, lam_min, lam_max))):
                     if keep_profiles:
                         wears[i].append(s.wear_window(depths[i]))
                         profiles[i].append(s.window())

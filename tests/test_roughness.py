@@ -188,6 +188,34 @@ def test_synthesis_block_tables_are_shared_bit_for_bit(target):
     assert np.allclose(warm.r, direct, rtol=0, atol=1e-12 * amp.sum())
 
 
+def test_profiles_made_and_analysed_together_equal_one_at_a_time(target):
+    # synthesize_many / band_levels_many: one matrix product and one FFT
+    # over the stack, each profile and spectrum the single call's
+    seeds = [3, 4, np.random.SeedSequence([7, 1])]
+    many = rg.synthesize_many(target, 3.0, seeds)
+    for seed, p in zip(seeds, many):
+        one = rg.synthesize(target, 3.0, seed=seed)
+        np.testing.assert_array_equal(p.x, one.x)
+        np.testing.assert_allclose(p.r, one.r, rtol=0, atol=1e-15 * np.abs(
+            one.r).max())
+    huge = Profile(many[0].x, 1e120 * many[0].r)            # scaled exactly
+    flat = Profile(many[0].x, np.zeros(many[0].x.size))     # -inf bands
+    stack = many + [huge, flat]
+    for kw in ({}, {"window": "hann", "detrend": "mean"}):
+        levels = rg.band_levels_many(stack, **kw)
+        for p, lv in zip(stack, levels):
+            one = rg.band_levels(p, **kw)
+            assert lv.index.equals(one.index)
+            np.testing.assert_array_equal(lv.to_numpy(), one.to_numpy())
+    assert not np.allclose(levels[0], levels[1])
+    assert np.all(np.isneginf(levels[-1]))
+    with pytest.raises(ValueError, match="share length and spacing"):
+        rg.band_levels_many([many[0], Profile(many[0].x[:-2],
+                                              many[0].r[:-2])])
+    with pytest.raises(ValueError, match="at least one seed"):
+        rg.synthesize_many(target, 3.0, [])
+
+
 def test_synthesis_refuses_bad_input(target):
     with pytest.raises(ValueError, match="spectrum is empty"):
         rg.synthesize(target.iloc[:0], 1.0)

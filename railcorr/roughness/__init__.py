@@ -43,8 +43,9 @@ from railcorr.roughness.spectrum import (
     WAVELENGTH_RANGE_M, LEVEL_RANGE_DB)
 from railcorr.roughness.profile import GRID_TOLERANCE, Profile
 from railcorr.roughness.synthesis import (
-    DEFAULT_N_PER_BAND, synthesize, sine_components)
-from railcorr.roughness.analysis import band_levels, segment_spectra
+    DEFAULT_N_PER_BAND, synthesize, synthesize_many, sine_components)
+from railcorr.roughness.analysis import (
+    band_levels, band_levels_many, segment_spectra)
 from railcorr.roughness.studies import (
     round_trip_table, record_length_study, line_average_study)
 from railcorr.roughness.contact_filter import (
@@ -57,7 +58,9 @@ __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",
     "band_centre", "nominal_mm", "min_record_length",
     "longest_resolvable_band", "initial_spectrum", "spectrum_from_table",
-    "Profile", "synthesize", "band_levels", "average_spectra",
+    "Profile", "synthesize", "synthesize_many", "band_levels",
+    "band_levels_many",
+    "average_spectra",
     "sine_level_db", "peak_to_peak_from_band", "patch_filter",
     "patch_transfer", "sine_components", "contact_filter_db",
     "contact_filter_band_db", "read_profile_csv", "write_profile_csv",

@@ -79,8 +79,51 @@ def band_levels(x, r=None, *, lambda_min_m: float = 0.010,
     Paper, Eq. (1); EN 15610:2019 (L/4 rule; Lr = 10 lg(r_rms^2 / r0^2)).
     """
     prof = _as_profile(x, r)
+    return band_levels_many([prof], lambda_min_m=lambda_min_m,
+                            lambda_max_m=lambda_max_m, window=window,
+                            detrend=detrend)[0]
+
+
+def band_levels_many(profiles, *, lambda_min_m: float = 0.010,
+                     lambda_max_m: float = 0.100, window: str = "boxcar",
+                     detrend: str = "linear") -> list[pd.Series]:
+    """:func:`band_levels` of several profiles of one length and spacing.
+
+    The profiles are transformed together (one ``numpy.fft.rfft`` over the
+    stack, one cumulative band sum): each spectrum is the one
+    :func:`band_levels` gives for that profile, bit for bit (it is the
+    same code, with one profile).
+
+    Parameters
+    ----------
+    profiles : sequence of Profile
+        At least one; all with the same number of samples and spacing.
+    lambda_min_m, lambda_max_m, window, detrend
+        As :func:`band_levels`.
+
+    Returns
+    -------
+    list of pandas.Series
+        In the order of ``profiles``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`band_levels`, and if the profiles differ in length or
+        spacing.
+    """
+    profiles = list(profiles)
+    if not profiles or not all(isinstance(p, Profile) for p in profiles):
+        raise ValueError("profiles must be a non-empty sequence of Profile")
+    prof = profiles[0]
     table = bands(lambda_min_m, lambda_max_m)
     n, dx = prof.x.size, prof.dx
+    for j, other in enumerate(profiles[1:], 1):
+        if other.x.size != n or abs(other.dx - dx) > 1e-9 * dx:
+            raise ValueError(
+                f"profiles[{j}] has {other.x.size} samples of "
+                f"{other.dx:.6g} m, profiles[0] {n} of {dx:.6g} m: the "
+                "profiles must share length and spacing")
     need = min_record_length(float(table["centre_m"].max()))
     if prof.length < need * (1.0 - 1e-9):
         raise ValueError(
@@ -90,42 +133,48 @@ def band_levels(x, r=None, *, lambda_min_m: float = 0.010,
             f"{table['upper_m'].iloc[0] * 1e3:.4g} mm needs a record of at "
             f"least {need:.4g} m (or lower lambda_max_m)")
     _check_nyquist(table, dx, "the profile's spacing dx")
-    y = np.array(prof.r, dtype=float)
-    # a huge (or tiny) profile is scaled by a power of two, exactly, so that
-    # its squares neither overflow (inf - inf = NaN levels) nor underflow;
-    # within 1e-100 .. 1e100 m nothing is scaled (results unchanged)
-    peak = float(np.max(np.abs(y)))
-    exponent = 0
-    if peak > 1e100 or 0.0 < peak < 1e-100:
-        exponent = math.frexp(peak)[1]
-        y = np.ldexp(y, -exponent)
-    if detrend == "linear":
-        t = np.arange(n) - (n - 1) / 2.0
-        y -= y.mean() + t * (t @ y) / (t @ t)
-    elif detrend == "mean":
-        y -= y.mean()
-    elif detrend != "none":
+    if detrend not in ("linear", "mean", "none"):
         raise ValueError(f"detrend = {detrend!r} is not one of 'linear', "
                          "'mean', 'none'")
-    if window == "hann":
-        w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)
-        y *= w / np.sqrt(np.mean(w ** 2))
-    elif window != "boxcar":
+    if window not in ("boxcar", "hann"):
         raise ValueError(f"window = {window!r} is not one of 'boxcar', "
                          "'hann'")
-    power = np.abs(np.fft.rfft(y)) ** 2 / n ** 2
-    power[1:(n + 1) // 2] *= 2.0          # one-sided; not 0 or Nyquist
-    freq = np.arange(power.size) / (n * dx)          # cycles per m
-    cum = np.concatenate([[0.0], np.cumsum(power)])
+    ys = np.array([p.r for p in profiles], dtype=float)      # (profiles, n)
+    exponents = np.zeros(len(profiles), dtype=int)
+    t = np.arange(n) - (n - 1) / 2.0
+    for j, y in enumerate(ys):           # each row as one record, in place
+        # a huge (or tiny) profile is scaled by a power of two, exactly, so
+        # that its squares neither overflow (inf - inf = NaN levels) nor
+        # underflow; within 1e-100 .. 1e100 m nothing is scaled
+        peak = float(np.max(np.abs(y)))
+        if peak > 1e100 or 0.0 < peak < 1e-100:
+            exponents[j] = math.frexp(peak)[1]
+            y[...] = np.ldexp(y, -exponents[j])
+        if detrend == "linear":
+            y -= y.mean() + t * (t @ y) / (t @ t)
+        elif detrend == "mean":
+            y -= y.mean()
+    if window == "hann":
+        w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)
+        ys *= w / np.sqrt(np.mean(w ** 2))
+    power = np.abs(np.fft.rfft(ys, axis=1)) ** 2 / n ** 2
+    power[:, 1:(n + 1) // 2] *= 2.0       # one-sided; not 0 or Nyquist
+    freq = np.arange(power.shape[1]) / (n * dx)      # cycles per m
+    cum = np.concatenate([np.zeros((len(profiles), 1)),
+                          np.cumsum(power, axis=1)], axis=1)
     # band [lower_m, upper_m] in wavelength = [1/upper, 1/lower) in cycles/m
     i_lo = np.searchsorted(freq, 1.0 / table["upper_m"].to_numpy(), "left")
     i_hi = np.searchsorted(freq, 1.0 / table["lower_m"].to_numpy(), "left")
-    mean_square = cum[i_hi] - cum[i_lo]
+    mean_square = cum[:, i_hi] - cum[:, i_lo]
     with np.errstate(divide="ignore"):
-        level = 10.0 * np.log10(mean_square / R_REF ** 2)
-    if exponent:
-        level = level + 20.0 * exponent * math.log10(2.0)
-    return _spectrum(table["centre_m"].to_numpy(), level)
+        levels = 10.0 * np.log10(mean_square / R_REF ** 2)
+    centres = table["centre_m"].to_numpy()
+    out = []
+    for level, exponent in zip(levels, exponents):
+        if exponent:
+            level = level + 20.0 * exponent * math.log10(2.0)
+        out.append(_spectrum(centres, level))
+    return out
 
 
 def segment_spectra(profile: Profile, segment_m: float, *,

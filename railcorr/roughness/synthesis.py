@@ -158,21 +158,56 @@ def synthesize(spectrum: pd.Series, length_m: float, dx_m: float = 0.5e-3,
     ----------
     Paper, section 5, Eqs. (2), (3) and (5).
     """
+    return synthesize_many(spectrum, length_m, [seed], dx_m, n_per_band,
+                           x0_m)[0]
+
+
+def synthesize_many(spectrum: pd.Series, length_m: float, seeds,
+                    dx_m: float = 0.5e-3,
+                    n_per_band: int = DEFAULT_N_PER_BAND,
+                    x0_m: float = 0.0) -> list[Profile]:
+    """:func:`synthesize` for several seeds at once (the realisations).
+
+    The profiles share the spectrum, the grid and so the sines'
+    wavenumbers and amplitudes; only the phases differ.  Their block sums
+    are one matrix product over all of them (:func:`_sum_of_sines`):
+    each profile is the one :func:`synthesize` gives for its seed (the
+    same arithmetic; bit for bit with this machine's OpenBLAS, whose
+    products do not depend on how many columns are multiplied together).
+
+    Parameters
+    ----------
+    spectrum, length_m, dx_m, n_per_band, x0_m
+        As :func:`synthesize`.
+    seeds : sequence of (int, numpy.random.SeedSequence or None)
+        One per profile.
+
+    Returns
+    -------
+    list of Profile
+        In the order of ``seeds``.
+    """
     length = _check_positive("length_m", length_m)
     dx = _check_positive("dx_m", dx_m)
     n_per_band = checks.whole("n_per_band", n_per_band, 1, 100_000)
     x0_m = checks.number("x0_m", x0_m, unit="m")
-    if seed is not None and not isinstance(seed, np.random.SeedSequence):
-        seed = checks.seed("seed", seed)
+    seeds = list(seeds)
+    if not seeds:
+        raise ValueError("seeds must hold at least one seed, got none")
+    seeds = [s if s is None or isinstance(s, np.random.SeedSequence)
+             else checks.seed("seed", s) for s in seeds]
     table = check_spectrum(spectrum)
     _check_nyquist(table, dx, "dx_m")
     n = int(round(length / dx))
     if n < 2:
         raise ValueError(f"length_m = {length!r} m is shorter than two "
                          f"samples of dx_m = {dx!r} m")
-    kappa, amp, phase = _sine_components(table, n_per_band, seed)
+    parts = [_sine_components(table, n_per_band, s) for s in seeds]
+    kappa, amp = parts[0][0], parts[0][1]
+    phases = np.stack([p[2] for p in parts])
     x = float(x0_m) + dx * np.arange(n)
-    return Profile(x, _sum_of_sines(float(x0_m), dx, n, kappa, amp, phase))
+    rs = _sum_of_sines(float(x0_m), dx, n, kappa, amp, phases)
+    return [Profile(x, r) for r in rs]
 
 
 def _sum_of_sines(x0: float, dx: float, n: int, kappa: np.ndarray,
@@ -188,23 +223,34 @@ def _sum_of_sines(x0: float, dx: float, n: int, kappa: np.ndarray,
 
     The tables depend only on ``dx``, ``B`` and the wavenumbers, which the
     realisations of a spectrum share: they are kept for the next profile
-    (:func:`_block_tables`; the same arithmetic, bit for bit).
+    (:func:`_block_tables`; the same arithmetic, bit for bit).  ``phase``
+    of shape (P, M) sums P profiles of the same sines with their own
+    phases, all their blocks in the same two matrix products; returns
+    shape (P, n) then, (n,) for a 1-D ``phase``.
     """
+    flat = phase.ndim == 1
+    phases = np.atleast_2d(phase)
+    n_prof = phases.shape[0]
     m = kappa.size
     b = int(min(n, max(64, min(4096, _BLOCK // (2 * m)))))
     cos_t, sin_t = _block_tables(float(dx), b, np.ascontiguousarray(
         kappa, dtype=float).tobytes())                     # (B, M)
     n_blocks = -(-n // b)
-    out = np.empty(n_blocks * b)
-    per = max(1, _BLOCK // (2 * m))                         # blocks per pass
+    out = np.empty((n_prof, n_blocks * b))
+    per = max(1, _BLOCK // (2 * m * n_prof))        # blocks per pass
     for start in range(0, n_blocks, per):
         xb = x0 + dx * b * np.arange(start, min(n_blocks, start + per))
-        arg = np.multiply.outer(kappa, xb) + phase[:, None]   # (M, nb)
+        # (M, P nb): each profile's blocks side by side
+        arg = np.concatenate([np.multiply.outer(kappa, xb) + ph[:, None]
+                              for ph in phases], axis=1)
         u = amp[:, None] * np.sin(arg)
         v = amp[:, None] * np.cos(arg)
-        block = cos_t @ u + sin_t @ v                         # (B, nb)
-        out[start * b:(start + xb.size) * b] = block.T.ravel()
-    return out[:n]
+        block = cos_t @ u + sin_t @ v                  # (B, P nb)
+        nb = xb.size
+        for j in range(n_prof):
+            out[j, start * b:(start + nb) * b] = \
+                block[:, j * nb:(j + 1) * nb].T.ravel()
+    return out[0, :n] if flat else out[:, :n]
 
 
 @functools.lru_cache(maxsize=2)
