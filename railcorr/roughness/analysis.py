@@ -142,6 +142,7 @@ def band_levels_many(profiles, *, lambda_min_m: float = 0.010,
     ys = np.array([p.r for p in profiles], dtype=float)      # (profiles, n)
     exponents = np.zeros(len(profiles), dtype=int)
     t = np.arange(n) - (n - 1) / 2.0
+    tt = np.einsum("i,i", t, t)
     for j, y in enumerate(ys):           # each row as one record, in place
         # a huge (or tiny) profile is scaled by a power of two, exactly, so
         # that its squares neither overflow (inf - inf = NaN levels) nor
@@ -151,7 +152,9 @@ def band_levels_many(profiles, *, lambda_min_m: float = 0.010,
             exponents[j] = math.frexp(peak)[1]
             y[...] = np.ldexp(y, -exponents[j])
         if detrend == "linear":
-            y -= y.mean() + t * (t @ y) / (t @ t)
+            # numpy's own dot (einsum), not BLAS: a threaded BLAS dot
+            # waits for its second thread on a loaded machine, milliseconds
+            y -= y.mean() + t * np.einsum("i,i", t, y) / tt
         elif detrend == "mean":
             y -= y.mean()
     if window == "hann":
