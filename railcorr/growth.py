@@ -92,7 +92,10 @@ class GrowthResult:
         Per realisation and step, the passages' counts of lost-contact
         steps, floored curvatures, patch sizes outside the filter table,
         unconverged contact solves and wear-position reversals (summed over
-        the traffic classes) -- a large roughness shows here first.
+        the traffic classes) -- a large roughness shows here first; and
+        the passages' wall times, s (``passage_s``, of it ``prepare_s``
+        the set-up and ``loop_s`` the time loop: each passage's share of
+        its batch, summed).
     record : dict
         The parameters (see :func:`parameter_record`).
     validity : dict
