@@ -466,3 +466,28 @@ def test_bad_inputs_are_refused():
     with pytest.raises(ValueError, match="friction limit"):
         spinning = dataclasses.replace(WHEEL, traction_per_wheel=50e3)
         passage.simulate(TRACK, spinning, prof, numerics=SHORT)
+
+
+def test_element_tables_are_reused_only_for_the_same_modes_and_step():
+    """The element tables of a wheel path are kept for the next passage on
+    the same modes with the same time step (a growth run's steps) and are
+    the tables computed afresh; another time step gets its own."""
+    from railcorr.passage import fast, modes, setup
+
+    speed = WHEEL.nominal_speed
+    S = setup._prepare(TRACK, WHEEL, [_smooth(TRACK)], speed, params.CONTACT,
+                       SHORT)
+    cm = modes.complex_modes(TRACK, np.inf)
+    fast._TABLES.clear()
+    e1, gw1, gv1 = fast._element_runs(S, cm)
+    e2, gw2, gv2 = fast._element_runs(S, cm)
+    assert gw2 is gw1 and gv2 is gv1                      # reused
+    np.testing.assert_array_equal(e1, e2)
+    fast._TABLES.clear()
+    _, gw3, gv3 = fast._element_runs(S, cm)               # afresh
+    np.testing.assert_array_equal(gw3, gw1)
+    np.testing.assert_array_equal(gv3, gv1)
+    S2 = dataclasses.replace(S, dt=S.dt / 2)
+    _, gw4, _ = fast._element_runs(S2, cm)
+    assert gw4 is not gw1
+    assert not np.allclose(gw4, gw1, rtol=1e-3, atol=0)  # G1 depends on dt

@@ -62,18 +62,33 @@ def _step_weights(lam, dt):
     return e, g0 - g1, e * g1 + (g0 - g1)
 
 
+#: Element tables of recent wheel paths: (id(modes), dt, distinct rows) ->
+#: (modes, Gw, Gv); the modes are kept in the entry, so their id is not reused
+_TABLES: dict = {}
+
+
 def _element_runs(S: _Setup, cm):
     """:func:`_element_tables` over the runs of steps in one element.
 
     The wheel stays hundreds of steps in an element: the tables are made
     from the first row of each run (the same distinct rows, hence the same
-    tables), and the run's table row is repeated over its steps.
+    tables), and the run's table row is repeated over its steps.  The
+    tables depend only on the modes, the time step and the elements
+    crossed, so the passages of a growth run (every step the same path)
+    and repeated passages reuse them.
     """
     n = S.dofs.shape[0]
     change = np.ones(n, bool)
     change[1:] = np.any(S.dofs[1:] != S.dofs[:-1], axis=1)
     first = np.flatnonzero(change)
-    elem, Gw, Gv = _element_tables(S.dofs[first], cm, S.dt)
+    rows = np.ascontiguousarray(S.dofs[first])
+    key = (id(cm), float(S.dt), rows.shape, rows.tobytes())
+    hit = _TABLES.get(key)
+    if hit is None or hit[0] is not cm:
+        if len(_TABLES) >= 8:
+            _TABLES.pop(next(iter(_TABLES)))
+        hit = _TABLES[key] = (cm, *_element_tables(rows, cm, S.dt))
+    _, elem, Gw, Gv = hit
     elem = np.repeat(elem, np.diff(np.append(first, n)))
     return np.ascontiguousarray(elem), Gw, Gv
 
