@@ -7,7 +7,9 @@ steps per second and the peak memory of the process.  Speed is measured
 here, never in the tests.
 
 Options: ``--repeat N`` (fast solver runs, median reported),
-``--no-reference`` (skip the slow reference solver).
+``--no-reference`` (skip the slow reference solver and the accuracy line:
+the largest difference between the two solvers' wear spectra per 1/3-octave
+band, 10-100 mm, against the 0.12 dB gate).
 """
 
 from __future__ import annotations
@@ -63,9 +65,15 @@ def main(argv=None) -> int:
     if not args.no_reference:
         ref = passage.simulate(track, wheel, prof, solver="reference")
         t_ref = ref.diagnostics["total_s"]
+        # the accuracy kept: wear spectra per 1/3-octave band, 10-100 mm
+        bands = [passage.wear_spectrum([r], lambda_min_m=0.010,
+                                       lambda_max_m=0.100) for r in (res, ref)]
+        diff = float((bands[0] - bands[1]).abs().max())
         rows += [("reference solver per passage", f"{t_ref:.2f} s"),
                  ("speed-up fast / reference", f"{t_ref / fast:.1f} x "
-                                               "(target >= 35 x)")]
+                                               "(target >= 35 x)"),
+                 ("wear per band, fast - reference",
+                  f"<= {diff:.3f} dB, 10-100 mm (gate 0.12 dB)")]
     rows.append(("peak memory (process)", f"{_peak_mb():.0f} MB "
                                           "(target < 1 GB)"))
     width = max(len(k) for k, _ in rows)
