@@ -41,9 +41,9 @@ References
 
 from __future__ import annotations
 
-import contextlib
-
 import numpy as np
+
+from railcorr import _blas
 
 try:
     import numba
@@ -125,22 +125,6 @@ def _solve_shifted(Kb, Cb, Mb, kl, lam, B):
             x[k] = s / W[k, kl]
         X[:, q] = x
     return X
-
-
-def _one_blas_thread():
-    """BLAS on one thread for the small dense problems of :func:`_starts`.
-
-    Dozens of 128 x 128 ``eig`` calls synchronise a threaded BLAS at every
-    block: on a loaded machine (or in a pool of workers, one per core) that
-    made them 30x slower (25 s against 0.85 s for the 20-bay model), and on
-    one thread they round the same wherever they run.  Uses threadpoolctl
-    when it is installed, else leaves the BLAS as it is.
-    """
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:  # pragma: no cover
-        return contextlib.nullcontext()
-    return threadpool_limits(limits=1, user_api="blas")
 
 
 def _starts(omega, Cm, shapes):
@@ -270,7 +254,7 @@ def refined_modes(model, undamped, Cm):
         return None             # the refinement needs the whole basis
     kl = model.bandwidth
     Kb, Cb, Mb = (_full_band(A, kl) for A in (K, C, M))
-    with _one_blas_thread():
+    with _blas.one_thread():    # dozens of small eig: one thread
         lam0, X0 = _starts(undamped.omega, Cm, undamped.shapes)
     X0 = X0 / np.linalg.norm(X0, axis=0)
     lam, X, resid = _iterate(Kb, Cb, Mb, kl, K, C, M, lam0.copy(), X0.copy())

@@ -1,0 +1,27 @@
+"""The BLAS on one thread for railcorr's dense eigenproblems (private).
+
+A threaded BLAS synchronises its threads at every block of a factorisation;
+on a loaded machine (other processes on the cores, or a pool of workers, one
+per core) the threads wait for each other.  Measured on the 2-core machine
+at load average 2-5: the undamped generalised eigenproblem of the 50-bay
+track (1,048 DOFs, ``scipy.linalg.eigh`` driver ``gvd``) 0.6 s on one
+thread against 17 s on two, and the 128 x 128 ``eig`` windows of
+:mod:`railcorr.passage.eigen` 30x slower on two threads.  On one thread
+they also round the same wherever they run.
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+
+def one_thread():
+    """A context in which the BLAS runs on one thread.
+
+    Uses threadpoolctl when it is installed, else leaves the BLAS as it is.
+    """
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover
+        return contextlib.nullcontext()
+    return threadpool_limits(limits=1, user_api="blas")
