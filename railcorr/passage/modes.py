@@ -167,28 +167,65 @@ def _complex_modes(track, f_max_hz, method):
     """:func:`complex_modes`, computed here and cached."""
     model = trk.build(track)
     md = _modes(track, f_max_hz)
+    lam, weight, Lin, Rw, Rv, Vinv, how = _damped(model, md, method)
+    xr, g_res = _residual_flexibility(model, md)
+    return _ComplexModes(lam=lam, weight=weight,
+                         Lin=np.ascontiguousarray(Lin),
+                         Rw=np.ascontiguousarray(Rw),
+                         Rv=np.ascontiguousarray(Rv),
+                         Vinv=(None if Vinv is None
+                               else np.ascontiguousarray(Vinv)),
+                         Rw_weighted=np.ascontiguousarray(Rw * weight),
+                         Rv_weighted=np.ascontiguousarray(Rv * weight),
+                         g_res_x=xr - model.centre_sleeper_x,
+                         g_res=np.ascontiguousarray(g_res),
+                         spacing=track.sleeper.spacing,
+                         n_modes=md.shapes.shape[1], method=how,
+                         shapes=md.shapes)
+
+
+def _damped(model, md, method):
+    """The damped modes of ``model`` reduced to the undamped modes ``md``.
+
+    Returns ``lam, weight, Lin, Rw, Rv, Vinv`` (as :func:`_dense`; ``Vinv``
+    None when refined) and the method that solved them (``"refined"`` falls
+    back to ``"dense"`` when :func:`railcorr.passage.eigen.refined_modes`
+    returns None).
+    """
     phi = md.shapes
-    m = phi.shape[1]
-    om2 = md.omega ** 2
-    found = None
     if method == "refined":
         damped = np.unique(model.C.tocoo().row)    # C's non-zero rows
         Cd = model.C[damped][:, damped].toarray()
         found = refined_modes(model, md,
                               phi[damped].T @ (Cd @ phi[damped]))
-    if found is not None:
-        lam, X, real = found
-        weight = np.where(real, 1.0, 2.0)
-        Lin = X                      # scaled: X^T (2 lam M + C) X = 1
-        Rw, Rv = X, X * lam
-        Vinv = None                  # start() works in the FE DOFs
-    else:
-        lam, weight, Lin, Rw, Rv, Vinv = _dense(
-            om2, phi.T @ (model.C @ phi), phi)
-    # residual static flexibility at the contact point, over one bay
-    s = track.sleeper.spacing
+        if found is not None:
+            lam, X, real = found
+            # Lin scaled: X^T (2 lam M + C) X = 1; start() works in the FE
+            # DOFs, so no Vinv
+            return (lam, np.where(real, 1.0, 2.0), X, X, X * lam, None,
+                    "refined")
+    return (*_dense(md.omega ** 2, phi.T @ (model.C @ phi), phi), "dense")
+
+
+def _residual_flexibility(model, md):
+    """Static flexibility of the modes not kept, at the contact point.
+
+    Over one bay from the centre sleeper (``32 x elements_per_bay + 1``
+    positions): the static FE solution under a unit force and a unit moment
+    there (one sparse LU, all positions at once) less the kept modes' own
+    static part ``sum_q phi_q phi_q^T / omega_q^2``.
+
+    Returns
+    -------
+    xr : numpy.ndarray, m
+        The positions.
+    g_res : numpy.ndarray, (3, n)
+        w/force (m/N), psi/force = w/moment (1/N), psi/moment (1/(N m)).
+    """
+    track, phi, om2 = model.track, md.shapes, md.omega ** 2
     xc = model.centre_sleeper_x
-    xr = xc + np.linspace(0.0, s, 32 * track.elements_per_bay + 1)
+    xr = xc + np.linspace(0.0, track.sleeper.spacing,
+                          32 * track.elements_per_bay + 1)
     dofs, nw, npsi = model.rail_shape(xr)
     cols = np.arange(xr.size)[:, None]
     res = []
@@ -203,18 +240,7 @@ def _complex_modes(track, f_max_hz, method):
         np.einsum("kj,kj->k", nw, res[0]) - (ph_w**2) @ (1.0 / om2),
         np.einsum("kj,kj->k", npsi, res[0]) - (ph_w * ph_p) @ (1.0 / om2),
         np.einsum("kj,kj->k", npsi, res[1]) - (ph_p**2) @ (1.0 / om2)])
-    return _ComplexModes(lam=lam, weight=weight,
-                         Lin=np.ascontiguousarray(Lin),
-                         Rw=np.ascontiguousarray(Rw),
-                         Rv=np.ascontiguousarray(Rv),
-                         Vinv=(None if Vinv is None
-                               else np.ascontiguousarray(Vinv)),
-                         Rw_weighted=np.ascontiguousarray(Rw * weight),
-                         Rv_weighted=np.ascontiguousarray(Rv * weight),
-                         g_res_x=xr - xc, g_res=np.ascontiguousarray(g_res),
-                         spacing=s, n_modes=m,
-                         method="refined" if found is not None else "dense",
-                         shapes=phi)
+    return xr, g_res
 
 
 def _element_tables(dofs, cm, dt):
