@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from railcorr import _blas
+from railcorr import _banded, _blas
 
 try:
     import numba
@@ -127,6 +127,186 @@ def _solve_shifted(Kb, Cb, Mb, kl, lam, B):
     return X
 
 
+@_njit
+def _band_apply3(Ku, Cu, Mu, x, Kx, Cx, Mx):
+    """``Kx, Cx, Mx = K x, C x, M x`` for symmetric matrices in upper band
+    storage (:func:`railcorr._banded.upper_band`)."""
+    n, kb = Ku.shape
+    for i in range(n):
+        Kx[i] = Ku[i, 0] * x[i]
+        Cx[i] = Cu[i, 0] * x[i]
+        Mx[i] = Mu[i, 0] * x[i]
+    for i in range(n):
+        for p in range(1, min(kb, n - i)):
+            xi, xp = x[i], x[i + p]
+            k_, c_, m_ = Ku[i, p], Cu[i, p], Mu[i, p]
+            Kx[i] += k_ * xp
+            Kx[i + p] += k_ * xi
+            Cx[i] += c_ * xp
+            Cx[i + p] += c_ * xi
+            Mx[i] += m_ * xp
+            Mx[i + p] += m_ * xi
+
+
+@_njit
+def _solve_symmetric(Ku, Cu, Mu, reach, lam, b, W):
+    """``(lam^2 M + lam C + K)^-1 b`` by unpivoted symmetric elimination.
+
+    ``T = L D L^T`` along the band (the upper band storage of
+    :func:`railcorr._banded.upper_band` in ``Ku, Cu, Mu``; row ``i`` reaches
+    ``reach[i]`` right of the diagonal during the elimination, so the
+    structural zeros beyond are skipped).  ``W`` (n, kl + 1) complex is
+    work space.  Not pivoted, so not backward stable in general: the caller
+    checks every iterate by its residual (:func:`_rqi`).
+    """
+    n, kb = Ku.shape
+    l2 = lam * lam
+    for i in range(n):
+        for p in range(kb):
+            W[i, p] = l2 * Mu[i, p] + lam * Cu[i, p] + Ku[i, p]
+    x = b.copy()
+    for k in range(n):
+        piv = W[k, 0]
+        if piv == 0.0:
+            piv = 1e-300
+            W[k, 0] = piv
+        r = min(reach[k], n - 1 - k)
+        for q in range(1, r + 1):
+            f = W[k, q] / piv
+            if f != 0.0:
+                for c in range(q, r + 1):
+                    W[k + q, c - q] -= f * W[k, c]
+                x[k + q] -= f * x[k]
+    for k in range(n - 1, -1, -1):
+        piv = W[k, 0]
+        s = x[k] / piv
+        r = min(reach[k], n - 1 - k)
+        for q in range(1, r + 1):
+            s -= (W[k, q] / piv) * x[k + q]
+        x[k] = s
+    return x
+
+
+@_njit
+def _quotient(Ku, Cu, Mu, y, lam, Ky, Cy, My):
+    """Rayleigh root nearest ``lam`` for the unit vector ``y`` and its
+    relative residual (as :func:`_rayleigh` and :func:`_iterate`);
+    ``Ky, Cy, My`` receive ``K y, C y, M y``."""
+    _band_apply3(Ku, Cu, Mu, y, Ky, Cy, My)
+    a = b = c = 0.0j
+    for i in range(y.size):
+        a += y[i] * My[i]
+        b += y[i] * Cy[i]
+        c += y[i] * Ky[i]
+    rt = np.sqrt(b * b - 4.0 * a * c)
+    r1, r2 = (-b + rt) / (2.0 * a), (-b - rt) / (2.0 * a)
+    mu = r1 if abs(r1 - lam) <= abs(r2 - lam) else r2
+    m2 = mu * mu
+    res = nk = nc = nm = 0.0
+    for i in range(y.size):
+        t = m2 * My[i] + mu * Cy[i] + Ky[i]
+        res += t.real * t.real + t.imag * t.imag
+        nk += Ky[i].real * Ky[i].real + Ky[i].imag * Ky[i].imag
+        nc += Cy[i].real * Cy[i].real + Cy[i].imag * Cy[i].imag
+        nm += My[i].real * My[i].real + My[i].imag * My[i].imag
+    scale = np.sqrt(nk) + abs(mu) * np.sqrt(nc) + abs(mu) ** 2 * np.sqrt(nm)
+    return mu, np.sqrt(res) / scale
+
+
+@_njit
+def _deflate(y, lq, lf, Xf, MXf, CXf, nf):
+    """Clear ``y`` of the first ``nf`` found modes within 5 % of ``lq``
+    (see :func:`_rqi`)."""
+    for f in range(nf):
+        if abs(lf[f] - lq) <= 0.05 * abs(lq):
+            bx = (lf[f] + lq) * MXf[:, f] + CXf[:, f]
+            y -= Xf[:, f] * (np.sum(bx * y) / np.sum(bx * Xf[:, f]))
+
+
+@_njit
+def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
+         nf, tol, accept, max_iter):
+    """Rayleigh quotient iteration of every column, one after the other.
+
+    Each step solves ``T(lam) y = T'(lam) x`` by the unpivoted symmetric
+    elimination (:func:`_solve_symmetric`, about a fifth of the work of the
+    pivoted LU); a step whose residual does not fall (or is not finite) is
+    redone with the pivoted LU :func:`_solve_shifted`.  A column stops at a
+    relative residual ``<= tol`` or when the residual stagnates below
+    ``1e2 tol`` (the round-off floor); at most ``max_iter`` steps.
+
+    Deflation (a restart, ``nf > 0``): the first ``nf`` columns of
+    ``lf, Xf`` (with ``MXf = M Xf``, ``CXf = C Xf``) are modes already
+    found; each iterate is cleared of those within 5 % of its eigenvalue by
+    the oblique projection ``y -= x_f (x_f^T B y) / (x_f^T B x_f)``,
+    ``B = (lam_f + lam) M + C``, which leaves every other eigenvector of
+    the symmetric problem unchanged
+    (``x_a^T ((lam_a + lam_b) M + C) x_b = 0``), so the iteration finds a
+    mode not yet found.  Each restart that converges (residual
+    ``<= accept``) joins them (the arrays have room for it), so that two
+    restarts do not find the same mode.
+
+    Returns
+    -------
+    lam, X, resid : the eigenpairs (unit vectors), their relative
+        residuals; ``n_solves`` (2,): unpivoted and pivoted solves done.
+    """
+    n, k = X.shape
+    W = np.empty((n, Ku.shape[1]), dtype=np.complex128)
+    Ky = np.empty(n, dtype=np.complex128)
+    Cy = np.empty(n, dtype=np.complex128)
+    My = np.empty(n, dtype=np.complex128)
+    resid = np.empty(k)
+    counts = np.zeros(2, dtype=np.int64)
+    one = np.empty(1, dtype=np.complex128)
+    for q in range(k):
+        x = X[:, q].copy()
+        lq = lam[q]             # the start's own eigenvalue
+        restart = nf > 0
+        if restart:
+            # a restart: the start cleared of the modes found, and its own
+            # Rayleigh quotient as the shift (``lam[q]`` is often a found
+            # eigenvalue, where the deflated solve loses its accuracy)
+            _deflate(x, lq, lf, Xf, MXf, CXf, nf)
+            x /= np.sqrt(np.sum(np.abs(x) ** 2))
+            lq, rq = _quotient(Ku, Cu, Mu, x, lq, Ky, Cy, My)
+        else:
+            _, rq = _quotient(Ku, Cu, Mu, x, lq, Ky, Cy, My)
+        for _ in range(max_iter):
+            rhs = 2.0 * lq * My + Cy
+            ok = not restart
+            if ok:
+                y = _solve_symmetric(Ku, Cu, Mu, reach, lq, rhs, W)
+                counts[0] += 1
+                nrm = np.sqrt(np.sum(np.abs(y) ** 2))
+                ok = np.isfinite(nrm) and nrm > 0.0
+            if ok:
+                y = y / nrm
+                mu, r = _quotient(Ku, Cu, Mu, y, lq, Ky, Cy, My)
+                ok = np.isfinite(r) and r < rq
+            if not ok:
+                one[0] = lq
+                y = _solve_shifted(Kb, Cb, Mb, kl, one,
+                                   rhs.reshape(n, 1).copy())[:, 0]
+                counts[1] += 1
+                _deflate(y, lq, lf, Xf, MXf, CXf, nf)
+                y = y / np.sqrt(np.sum(np.abs(y) ** 2))
+                mu, r = _quotient(Ku, Cu, Mu, y, lq, Ky, Cy, My)
+            stalled = r <= 1e2 * tol and r > 0.5 * rq
+            x, lq, rq = y, mu, r
+            if r <= tol or stalled:
+                break
+        lam[q], resid[q] = lq, rq
+        X[:, q] = x
+        if restart and rq <= accept and nf < lf.size:
+            lf[nf] = lq
+            Xf[:, nf] = x
+            MXf[:, nf] = My
+            CXf[:, nf] = Cy
+            nf += 1
+    return lam, X, resid, counts
+
+
 def _starts(omega, Cm, shapes):
     """Starting eigenpairs from windowed Rayleigh-Ritz problems.
 
@@ -159,51 +339,6 @@ def _starts(omega, Cm, shapes):
     return np.concatenate(lams), np.concatenate(xs, axis=1)
 
 
-def _iterate(Kb, Cb, Mb, kl, K, C, M, lam, X, deflate=None):
-    """Rayleigh quotient iteration of every column until it converges.
-
-    ``deflate``: modes ``(lam_f, X_f)`` already found; each iterate is
-    cleared of those within 5 % of its eigenvalue by the oblique projection
-    ``y -= x_f (x_f^T B y) / (x_f^T B x_f)``, ``B = (lam_f + lam) M + C``,
-    which leaves every other eigenvector of the symmetric problem
-    unchanged (``x_a^T ((lam_a + lam_b) M + C) x_b = 0``), so the iteration
-    finds a mode not yet found.
-
-    Returns
-    -------
-    lam, X, resid : the eigenpairs (unit vectors) and their relative
-        residuals.
-    """
-    todo = np.arange(lam.size)
-    resid = np.full(lam.size, np.inf)
-    MX, CX = M @ X, C @ X
-    for _ in range(MAX_ITER):
-        if todo.size == 0:
-            break
-        lt = lam[todo]
-        Y = _solve_shifted(Kb, Cb, Mb, kl, lt, np.ascontiguousarray(
-            2.0 * lt * MX[:, todo] + CX[:, todo]))
-        if deflate is not None:
-            lf, Xf = deflate
-            for j, lj in enumerate(lt):
-                for f in np.flatnonzero(np.abs(lf - lj) <= 0.05 * abs(lj)):
-                    xf = Xf[:, f]
-                    Bx = (lf[f] + lj) * (M @ xf) + C @ xf
-                    Y[:, j] -= xf * ((Bx @ Y[:, j]) / (Bx @ xf))
-        Y /= np.linalg.norm(Y, axis=0)
-        KY, CY, MY = K @ Y, C @ Y, M @ Y
-        lt = _rayleigh(Y, KY, CY, MY, lt)
-        R = lt * lt * MY + lt * CY + KY
-        scale = (np.linalg.norm(KY, axis=0)
-                 + np.abs(lt) * np.linalg.norm(CY, axis=0)
-                 + np.abs(lt) ** 2 * np.linalg.norm(MY, axis=0))
-        rt = np.linalg.norm(R, axis=0) / scale
-        lam[todo], X[:, todo], resid[todo] = lt, Y, rt
-        MX[:, todo], CX[:, todo] = MY, CY
-        todo = todo[rt > 1e-14]
-    return lam, X, resid
-
-
 def _duplicates(lam, X):
     """Which pairs repeat an earlier one (same value, parallel vectors)."""
     order = np.argsort(lam.imag, kind="stable")
@@ -216,16 +351,6 @@ def _duplicates(lam, X):
                     and abs(np.vdot(X[:, a_], X[:, b_])) > 1.0 - 1e-6):
                 dup[b_] = True
     return dup
-
-
-def _rayleigh(X, KX, CX, MX, lam):
-    """Root nearest ``lam`` of ``x^T (mu^2 M + mu C + K) x = 0`` per column."""
-    a = np.einsum("iq,iq->q", X, MX)
-    b = np.einsum("iq,iq->q", X, CX)
-    c = np.einsum("iq,iq->q", X, KX)
-    r = np.sqrt(b * b - 4.0 * a * c)
-    r1, r2 = (-b + r) / (2.0 * a), (-b - r) / (2.0 * a)
-    return np.where(np.abs(r1 - lam) <= np.abs(r2 - lam), r1, r2)
 
 
 def refined_modes(model, undamped, Cm):
@@ -254,34 +379,69 @@ def refined_modes(model, undamped, Cm):
         return None             # the refinement needs the whole basis
     kl = model.bandwidth
     Kb, Cb, Mb = (_full_band(A, kl) for A in (K, C, M))
+    bd = _banded.bands(K, C, M, kl)
     with _blas.one_thread():    # dozens of small eig: one thread
         lam0, X0 = _starts(undamped.omega, Cm, undamped.shapes)
     X0 = X0 / np.linalg.norm(X0, axis=0)
-    lam, X, resid = _iterate(Kb, Cb, Mb, kl, K, C, M, lam0.copy(), X0.copy())
+    def iterate(lam, X, found=None):
+        """:func:`_rqi` (``found``: the modes to deflate, a restart)."""
+        k = lam.size
+        if found is None:
+            lf, Xf, nf = np.zeros(0, dtype=np.complex128), np.zeros((n, 0)), 0
+        else:
+            nf = found[0].size
+            lf = np.concatenate([found[0], np.zeros(k)])
+            Xf = np.concatenate([found[1], np.zeros((n, k))], axis=1)
+        Xf = np.asfortranarray(Xf, dtype=np.complex128)
+        lam, X, resid = _rqi(
+            *bd.upper, bd.reach, Kb, Cb, Mb, kl, lam.copy(),
+            np.asfortranarray(X), lf, Xf, np.asfortranarray(M @ Xf),
+            np.asfortranarray(C @ Xf), nf, 1e-14, RESIDUAL_TOL, MAX_ITER)[:3]
+        # one of a conjugate pair found as the other: Im >= 0 kept
+        low = lam.imag < 0
+        lam[low], X[:, low] = np.conj(lam[low]), np.conj(X[:, low])
+        return lam, X, resid
+
+    lam, X, resid = iterate(lam0, X0)
+    for _ in range(2):          # slow ones (in a cluster, far moved): again
+        slow = resid > RESIDUAL_TOL
+        if not slow.any():
+            break
+        lam[slow], X[:, slow], resid[slow] = iterate(lam[slow], X[:, slow])
     if not np.all(resid <= RESIDUAL_TOL):
         return None
     dup = _duplicates(lam, X)
     for _ in range(3):          # restart the starts that found a mode twice
-        if not dup.any() or (~dup).sum() >= n:
+        if not dup.any() or _count(lam[~dup]) >= 2 * n:
             break
         found = ~dup
-        lam_d, X_d, res_d = _iterate(Kb, Cb, Mb, kl, K, C, M,
-                                     lam0[dup].copy(), X0[:, dup].copy(),
-                                     (lam[found], X[:, found]))
-        lam[dup], X[:, dup], resid[dup] = lam_d, X_d, res_d
+        lam[dup], X[:, dup], resid[dup] = iterate(
+            lam0[dup], X0[:, dup], (lam[found], X[:, found]))
         dup = _duplicates(lam, X) | (resid > RESIDUAL_TOL)
     # a start too many (a window's count above its share) finds nothing new
     lam, X = lam[~dup], X[:, ~dup]
-    real = np.abs(lam.imag) <= 1e-9 * np.abs(lam)
-    lam = np.where(real, lam.real, lam)
-    if 2 * int((~real).sum()) + int(real.sum()) != 2 * n:
+    if _count(lam) != 2 * n:
         return None
+    real = _real(lam)
+    lam = np.where(real, lam.real, lam)
     X = _biorthogonal(lam, X, C, M)
     nq = np.einsum("iq,iq->q", X, 2.0 * lam * (M @ X) + C @ X)
     X = X / np.sqrt(nq)
     if not _complete(lam, X, real, K, C, M):
         return None
     return lam, X, real
+
+
+def _real(lam):
+    """Which eigenvalues are real (``|Im| <= 1e-9 |lam|``)."""
+    return np.abs(lam.imag) <= 1e-9 * np.abs(lam)
+
+
+def _count(lam):
+    """Eigenvalues of the whole problem that ``lam`` (``Im >= 0``) stands
+    for: two for a complex one (its conjugate), one for a real one."""
+    real = _real(lam)
+    return 2 * int((~real).sum()) + int(real.sum())
 
 
 def _biorthogonal(lam, X, C, M, close=1e-6):
