@@ -14,17 +14,21 @@ first-order eigenproblem of all modes (``scipy.linalg.eig`` of a
    values;
 2. refines every starting pair by two-sided Rayleigh quotient iteration on
    the banded FE matrices (Lancaster 1966; Tisseur and Meerbergen 2001,
-   Sect. 6): ``x <- T(lam)^-1 T'(lam) x`` with a pivoted banded LU compiled
-   with numba, then ``lam`` the root nearest the last one of
-   ``x^T T(lam) x = 0`` (the problem is complex symmetric, so ``x`` is
-   its own left eigenvector and the convergence is cubic);
+   Sect. 6), all modes in one compiled loop (:func:`_rqi`):
+   ``x <- T(lam)^-1 T'(lam) x`` by an unpivoted symmetric banded LDL^T
+   (redone with a pivoted banded LU when a step's residual does not fall),
+   then ``lam`` the root nearest the last one of ``x^T T(lam) x = 0`` (the
+   problem is complex symmetric, so ``x`` is its own left eigenvector and
+   the convergence is cubic); starts that find a mode twice are restarted
+   with the modes found deflated;
 3. checks the result: every residual small, no eigenvalue found twice,
-   exactly one per undamped mode (a conjugate pair each), and the modal
-   expansion complete (``sum_q v_q w_q^T b = b`` for a random ``b``).
+   the eigenvalues found counting exactly ``2 n`` (a conjugate pair for a
+   complex one, a real one once), and the modal expansion complete
+   (``sum_q v_q w_q^T b = b`` for a random ``b``).
 
 Any failed check returns ``None``, and the caller solves the dense problem
 instead.  Cost O(n b^2) per iteration and mode (``b`` the half-bandwidth):
-O(n^2 b^2) in all.
+O(n^2 b^2) in all.  docs/model.md Sect. 9.1.1 has the measured split.
 
 The left eigenvectors need no inverse: for the symmetric quadratic problem
 the first-order system ``[[0, I], [-Omega^2, -C_m]]`` of the modal
@@ -224,6 +228,54 @@ def _deflate(y, lq, lf, Xf, MXf, CXf, nf):
 
 
 @_njit
+def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, lf, Xf, MXf, CXf,
+                nf, tol, max_iter):
+    """One column of :func:`_rqi`: ``(x, lam, resid, M x, C x, solves)``."""
+    n = x.size
+    W = np.empty((n, Ku.shape[1]), dtype=np.complex128)
+    Ky = np.empty(n, dtype=np.complex128)
+    Cy = np.empty(n, dtype=np.complex128)
+    My = np.empty(n, dtype=np.complex128)
+    counts = np.zeros(2, dtype=np.int64)
+    one = np.empty(1, dtype=np.complex128)
+    restart = nf > 0
+    if restart:
+        # a restart: the start cleared of the modes found, and its own
+        # Rayleigh quotient as the shift (the start's eigenvalue is often a
+        # found one, where the deflated solve loses its accuracy)
+        _deflate(x, lq, lf, Xf, MXf, CXf, nf)
+        x /= np.sqrt(np.sum(np.abs(x) ** 2))
+        lq, rq = _quotient(Ku, Cu, Mu, x, lq, Ky, Cy, My)
+    else:
+        _, rq = _quotient(Ku, Cu, Mu, x, lq, Ky, Cy, My)
+    for _ in range(max_iter):
+        rhs = 2.0 * lq * My + Cy
+        ok = not restart
+        if ok:
+            y = _solve_symmetric(Ku, Cu, Mu, reach, lq, rhs, W)
+            counts[0] += 1
+            nrm = np.sqrt(np.sum(np.abs(y) ** 2))
+            ok = np.isfinite(nrm) and nrm > 0.0
+        if ok:
+            y = y / nrm
+            mu, r = _quotient(Ku, Cu, Mu, y, lq, Ky, Cy, My)
+            ok = np.isfinite(r) and r < rq
+        if not ok:
+            one[0] = lq
+            y = _solve_shifted(Kb, Cb, Mb, kl, one,
+                               rhs.reshape(n, 1).copy())[:, 0]
+            counts[1] += 1
+            _deflate(y, lq, lf, Xf, MXf, CXf, nf)
+            y = y / np.sqrt(np.sum(np.abs(y) ** 2))
+            mu, r = _quotient(Ku, Cu, Mu, y, lq, Ky, Cy, My)
+        stalled = r <= 1e2 * tol and r > 0.5 * rq
+        x, lq, rq = y, mu, r
+        if r <= tol or stalled:
+            break
+    return x, lq, rq, My, Cy, counts
+
+
+@_njit
 def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
          nf, tol, accept, max_iter):
     """Rayleigh quotient iteration of every column, one after the other.
@@ -251,58 +303,21 @@ def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
     lam, X, resid : the eigenpairs (unit vectors), their relative
         residuals; ``n_solves`` (2,): unpivoted and pivoted solves done.
     """
-    n, k = X.shape
-    W = np.empty((n, Ku.shape[1]), dtype=np.complex128)
-    Ky = np.empty(n, dtype=np.complex128)
-    Cy = np.empty(n, dtype=np.complex128)
-    My = np.empty(n, dtype=np.complex128)
+    k = X.shape[1]
     resid = np.empty(k)
     counts = np.zeros(2, dtype=np.int64)
-    one = np.empty(1, dtype=np.complex128)
     for q in range(k):
-        x = X[:, q].copy()
-        lq = lam[q]             # the start's own eigenvalue
-        restart = nf > 0
-        if restart:
-            # a restart: the start cleared of the modes found, and its own
-            # Rayleigh quotient as the shift (``lam[q]`` is often a found
-            # eigenvalue, where the deflated solve loses its accuracy)
-            _deflate(x, lq, lf, Xf, MXf, CXf, nf)
-            x /= np.sqrt(np.sum(np.abs(x) ** 2))
-            lq, rq = _quotient(Ku, Cu, Mu, x, lq, Ky, Cy, My)
-        else:
-            _, rq = _quotient(Ku, Cu, Mu, x, lq, Ky, Cy, My)
-        for _ in range(max_iter):
-            rhs = 2.0 * lq * My + Cy
-            ok = not restart
-            if ok:
-                y = _solve_symmetric(Ku, Cu, Mu, reach, lq, rhs, W)
-                counts[0] += 1
-                nrm = np.sqrt(np.sum(np.abs(y) ** 2))
-                ok = np.isfinite(nrm) and nrm > 0.0
-            if ok:
-                y = y / nrm
-                mu, r = _quotient(Ku, Cu, Mu, y, lq, Ky, Cy, My)
-                ok = np.isfinite(r) and r < rq
-            if not ok:
-                one[0] = lq
-                y = _solve_shifted(Kb, Cb, Mb, kl, one,
-                                   rhs.reshape(n, 1).copy())[:, 0]
-                counts[1] += 1
-                _deflate(y, lq, lf, Xf, MXf, CXf, nf)
-                y = y / np.sqrt(np.sum(np.abs(y) ** 2))
-                mu, r = _quotient(Ku, Cu, Mu, y, lq, Ky, Cy, My)
-            stalled = r <= 1e2 * tol and r > 0.5 * rq
-            x, lq, rq = y, mu, r
-            if r <= tol or stalled:
-                break
+        x, lq, rq, Mx, Cx, c = _rqi_column(
+            Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, X[:, q].copy(), lam[q], lf, Xf,
+            MXf, CXf, nf, tol, max_iter)
         lam[q], resid[q] = lq, rq
         X[:, q] = x
-        if restart and rq <= accept and nf < lf.size:
+        counts += c
+        if nf > 0 and rq <= accept and nf < lf.size:
             lf[nf] = lq
             Xf[:, nf] = x
-            MXf[:, nf] = My
-            CXf[:, nf] = Cy
+            MXf[:, nf] = Mx
+            CXf[:, nf] = Cx
             nf += 1
     return lam, X, resid, counts
 

@@ -146,8 +146,8 @@ def complex_modes(track: Track, f_max_hz: float,
         (all modes only, ``f_max_hz = inf``): the damped modes refined from
         the undamped ones by Rayleigh quotient iteration on the banded FE
         matrices (:func:`railcorr.passage.eigen.refined_modes`; on the
-        50-bay model 12-15x faster than "dense", measured on a loaded
-        machine by benchmarks/bench_track_setup.py; the same modes to
+        50-bay model 1.2-1.8 s against 31-47 s for "dense" at load average
+        4-5, benchmarks/bench_track_setup.py; the same modes to
         round-off), with the
         dense problem as the fall-back when its checks fail or modes are
         truncated.
