@@ -3,17 +3,23 @@ a dask LocalCluster.
 
     python benchmarks/bench_track_setup.py              # all of it
     python benchmarks/bench_track_setup.py --no-dask    # without the cluster
+    python benchmarks/bench_track_setup.py --remedies   # + the remedies' tracks
 
 A *new* track is the Silent Track with another pad stiffness (nothing
-cached).  Its set-up split: FE build, undamped modes (all of them), complex
+cached).  Its set-up split: FE build, undamped modes (all of them), damped
 modes (``Numerics.eigen_method`` "dense": ``scipy.linalg.eig`` of the
-reduced first-order system; "refined": railcorr.passage.eigen), and the
-passage tables (wheel path, filtered roughness, Hertz tables, start state,
-element tables).  Targets (issue 16): a new 50-bay track <= 2 s to its first
+reduced first-order system; "refined": railcorr.passage.eigen), the
+residual flexibility at the contact point, and the passage tables (wheel
+path, filtered roughness, Hertz tables, start state, element tables); the
+total is the time to the first passage, which is printed beside it (not in
+the total).  Targets (issue 16): a new 50-bay track <= 2 s to its first
 passage; peak memory < 1 GB per worker.  Wall-clock, one run each (a new
-track is set up once); the ratios are measured in the same run.  Peak
-memory: numpy's allocations during each set-up (tracemalloc) and the
-process's peak resident set (``resource.getrusage``, whole run).
+track is set up once); the ratios are measured in the same run, and the
+load average is printed with them (the machine is shared).  Peak memory:
+numpy's allocations during each set-up (tracemalloc) and the process's peak
+resident set (``VmHWM``, whole run).  ``--remedies``: every distinct track
+of the remedies' catalogue (``railcorr.remedies.catalogue``, 50 bays),
+undamped and damped modes by each method, and their total.
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import resource
 import time
 import tracemalloc
@@ -52,6 +59,30 @@ def _timed(fn):
     return out, time.perf_counter() - t0
 
 
+class _Clock:
+    """Wraps ``railcorr.passage.modes.NAME`` to add up its time."""
+
+    def __init__(self, name):
+        self.name, self.seconds = name, 0.0
+        self.inner = getattr(pm, name)
+
+    def __call__(self, *args):
+        out, dt = _timed(lambda: self.inner(*args))
+        self.seconds += dt
+        return out
+
+    def __enter__(self):
+        setattr(pm, self.name, self)
+        return self
+
+    def __exit__(self, *exc):
+        setattr(pm, self.name, self.inner)
+
+
+def _load():
+    return os.getloadavg()[0]
+
+
 def setup_split(n_bays, irregular, method):
     """Seconds of each set-up part and the peak of numpy memory, GB."""
     tr = _new_track(n_bays, irregular)
@@ -60,13 +91,16 @@ def setup_split(n_bays, irregular, method):
                                 eigen_method=method)
     prof = rough.synthesize(rough.initial_spectrum(), length_m=tr.length,
                             seed=0)
+    load = _load()
     tracemalloc.start()
     model, t_fe = _timed(lambda: trk.build(tr))
     _, t_und = _timed(lambda: pm._modes(tr, math.inf))
-    cm, t_cm = _timed(lambda: pm.complex_modes(tr, math.inf, method))
+    with _Clock("_damped") as damped, \
+            _Clock("_residual_flexibility") as residual:
+        cm, t_cm = _timed(lambda: pm.complex_modes(tr, math.inf, method))
 
     def tables():
-        S = _prepare(tr, params.ICM3_PASSENGER, prof,
+        S = _prepare(tr, params.ICM3_PASSENGER, [prof],
                      params.PASSENGER_TRAFFIC.speed, params.CONTACT, numerics)
         u0, v0, _ = _quasi_static_start(S, model)
         cm.start(model, u0, v0)
@@ -75,9 +109,32 @@ def setup_split(n_bays, irregular, method):
     _, t_tab = _timed(tables)
     peak = tracemalloc.get_traced_memory()[1] / 1e9
     tracemalloc.stop()
-    return dict(fe=t_fe, undamped=t_und, complex=t_cm, tables=t_tab,
-                total=t_fe + t_und + t_cm + t_tab, peak_gb=peak,
-                method=cm.method, n_dof=model.n_dof)
+    _, t_pass = _timed(lambda: passage.simulate(
+        tr, params.ICM3_PASSENGER, prof, numerics=numerics))
+    return dict(fe=t_fe, undamped=t_und, damped=damped.seconds,
+                residual=residual.seconds,
+                other=t_cm - damped.seconds - residual.seconds, tables=t_tab,
+                total=t_fe + t_und + t_cm + t_tab, passage=t_pass,
+                peak_gb=peak, method=cm.method, n_dof=model.n_dof, load=load)
+
+
+def remedies_line():
+    """Undamped + damped modes of every distinct track of the remedies'
+    catalogue, by each method: total seconds and the methods that solved
+    them."""
+    cat = remedies.catalogue(params.SILENT_TRACK, params.PASSENGER_TRAFFIC)
+    tracks = list(dict.fromkeys(v.track for vs in cat.values() for v in vs))
+    out = {}
+    for method in ("refined", "dense"):
+        pm._modes.cache_clear()
+        pm._complex_modes.cache_clear()
+        t, how = 0.0, []
+        for tr in tracks:
+            _, dt = _timed(lambda: pm.complex_modes(tr, math.inf, method))
+            t += dt
+            how.append(pm.complex_modes(tr, math.inf, method).method)
+        out[method] = (t, how)
+    return len(tracks), out
 
 
 def dask_line(n_workers=2):
@@ -127,29 +184,42 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--no-dask", action="store_true",
                     help="skip the LocalCluster line")
+    ap.add_argument("--remedies", action="store_true",
+                    help="time the remedies' tracks by each method (slow)")
     ap.add_argument("--bays", type=int, nargs="+", default=[20, 50])
     args = ap.parse_args(argv)
-    # compile the refinement's kernel (cached on disk) outside the timing
+    # compile the refinement's kernels (cached on disk) outside the timing
     setup_split(20, False, "refined")
+    setup_split(20, True, "refined")
     print(f"a new track to its first passage (target <= {TARGET_S:g} s, "
-          f"numpy peak < {TARGET_GB:g} GB)")
-    print(f"{'model':>16} {'n_dof':>5} {'modes':>7} {'FE s':>6} "
-          f"{'undamped s':>10} {'complex s':>9} {'tables s':>8} "
-          f"{'total s':>7} {'/target':>7} {'peak GB':>7}")
+          f"numpy peak < {TARGET_GB:g} GB); s, load = 1-min load average")
+    print(f"{'model':>15} {'n_dof':>5} {'modes':>7} {'FE':>5} "
+          f"{'undamped':>8} {'damped':>7} {'resid.':>6} {'tables':>6} "
+          f"{'total':>6} {'/target':>7} {'passage':>7} {'peak GB':>7} "
+          f"{'load':>4}")
     for n_bays in args.bays:
         for irregular in (False, True):
             rows = {m: setup_split(n_bays, irregular, m)
                     for m in ("dense", "refined")}
             name = f"{n_bays} bays {'irr.' if irregular else 'reg.'}"
             for m, r in rows.items():
-                print(f"{name:>16} {r['n_dof']:>5} {r['method']:>7} "
-                      f"{r['fe']:6.3f} {r['undamped']:10.3f} "
-                      f"{r['complex']:9.3f} {r['tables']:8.3f} "
-                      f"{r['total']:7.3f} {r['total'] / TARGET_S:7.2f} "
-                      f"{r['peak_gb']:7.3f}")
-            print(f"{'':>16} refined / dense, complex modes "
-                  f"{rows['refined']['complex'] / rows['dense']['complex']:.3f}"
+                print(f"{name:>15} {r['n_dof']:>5} {r['method']:>7} "
+                      f"{r['fe']:5.2f} {r['undamped']:8.2f} "
+                      f"{r['damped']:7.2f} {r['residual']:6.2f} "
+                      f"{r['tables']:6.2f} {r['total']:6.2f} "
+                      f"{r['total'] / TARGET_S:7.2f} {r['passage']:7.2f} "
+                      f"{r['peak_gb']:7.3f} {r['load']:4.1f}")
+            print(f"{'':>15} refined / dense: damped modes "
+                  f"{rows['refined']['damped'] / rows['dense']['damped']:.3f}"
                   f", total {rows['refined']['total'] / rows['dense']['total']:.3f}")
+    if args.remedies:
+        n, out = remedies_line()
+        (t_r, how_r), (t_d, _) = out["refined"], out["dense"]
+        print(f"the remedies' {n} distinct tracks (50 bays), undamped + "
+              f"damped modes: refined {t_r:.1f} s "
+              f"({how_r.count('refined')} refined, "
+              f"{how_r.count('dense')} fell back to dense), dense {t_d:.1f} s "
+              f"(x{t_d / t_r:.1f}); load {_load():.1f}")
     print(f"process peak resident set {_peak_gb():.3f} GB "
           f"(target < {TARGET_GB:g} GB per worker)")
     if not args.no_dask:
