@@ -1,5 +1,7 @@
 """Set-up of a new track for the fast solver: the refined complex modes
-against the dense ones (docs/model.md Sect. 9.2), regular and irregular."""
+against the dense ones (docs/model.md Sect. 9.1, 9.1.1), regular and
+irregular, on the remedies' track variants, and the checks that send a
+failed refinement to the dense path."""
 
 import dataclasses
 import math
@@ -11,10 +13,21 @@ import scipy.sparse.linalg as spla
 from railcorr import params, passage, remedies
 from railcorr import roughness as rough
 from railcorr import track as trk
+from railcorr.passage import eigen
 from railcorr.passage import modes as pm
 
 TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
 IRREGULAR = remedies.random_spacing(TRACK, 0.035, seed=0)
+#: The track variants of the remedy sweeps (remedies.catalogue), 20 bays:
+#: soft and stiff pads, rail damping, sleeper spacing and rail section.
+VARIANTS = {
+    "pad 100 MN/m": remedies.resilient_pad(TRACK, 100e6),
+    "pad 1300 MN/m": remedies.resilient_pad(TRACK, 1300e6),
+    "rail loss factor 0.2": remedies.with_rail_damping(TRACK, 0.2),
+    "spacing 0.50 m": remedies.with_spacing(TRACK, 0.50),
+    "spacing 0.70 m": remedies.with_spacing(TRACK, 0.70),
+    "UIC60": remedies.with_rail(TRACK, params.UIC60),
+}
 
 
 def _receptance(cm, model, x, f):
@@ -95,3 +108,99 @@ def test_eigen_method_default_leaves_records_unchanged():
     assert "eigen_method" not in plain(passage.Numerics())
     assert plain(passage.Numerics(eigen_method="refined"))[
         "eigen_method"] == "refined"
+
+
+@pytest.mark.parametrize("name", list(VARIANTS))
+def test_refined_modes_on_the_remedies_tracks(name):
+    """Every remedy's track takes the refined path and keeps its accuracy:
+    receptance at a contact point (gate 0.05 dB; measured 1e-10 dB class)
+    and every eigenvalue once."""
+    track = VARIANTS[name]
+    dense = pm.complex_modes(track, math.inf, "dense")
+    fast = pm.complex_modes(track, math.inf, "refined")
+    assert fast.method == "refined"
+    d = np.abs(dense.lam[:, None] - fast.lam[None, :])
+    assert np.unique(d.argmin(1)).size == dense.lam.size == fast.lam.size
+    assert (d.min(1) / np.abs(dense.lam)).max() < 1e-9
+    model = trk.build(track)
+    x = model.centre_sleeper_x + 0.23
+    f = np.geomspace(20.0, 5000.0, 200)
+    h = [_receptance(cm, model, x, f) for cm in (fast, dense)]
+    assert np.abs(20 * np.log10(np.abs(h[0] / h[1]))).max() < 1e-6
+
+
+@pytest.mark.parametrize("name", ["pad 100 MN/m", "rail loss factor 0.2"])
+def test_refined_passage_wear_on_the_remedies_tracks(name):
+    """Wear per band on the softest pad and the damped rail: gate 0.1 dB."""
+    track = VARIANTS[name]
+    prof = rough.synthesize(rough.initial_spectrum(), length_m=track.length,
+                            seed=5)
+    levels = [np.asarray(rough.band_levels(
+        r.wear_x - r.wear_x[0], r.wear_depth, lambda_min_m=0.010,
+        lambda_max_m=0.100)) for r in (
+            passage.simulate(track, params.ICM3_PASSENGER, prof,
+                             numerics=passage.Numerics(evaluated_bays=2,
+                                                       eigen_method=m))
+            for m in ("dense", "refined"))]
+    assert np.abs(levels[0] - levels[1]).max() < 1e-6
+
+
+def _refine(track):
+    model = trk.build(track)
+    md = pm._modes(track, math.inf)
+    return model, md, md.shapes.T @ (model.C @ md.shapes)
+
+
+def test_unconverged_refinement_takes_the_dense_path(monkeypatch):
+    """No iteration at all: the starts' residuals (about 1e-2) fail the
+    residual check, refined_modes gives up and complex_modes solves the
+    dense problem."""
+    track = dataclasses.replace(TRACK, n_bays=16)
+    monkeypatch.setattr(eigen, "MAX_ITER", 0)
+    assert eigen.refined_modes(*_refine(track)) is None
+    pm._complex_modes.cache_clear()
+    try:
+        cm = pm.complex_modes(track, math.inf, "refined")
+    finally:
+        pm._complex_modes.cache_clear()
+    assert cm.method == "dense" and cm.Vinv is not None
+
+
+def test_a_lost_mode_takes_the_dense_path(monkeypatch):
+    """Starts for all but one window's modes: every residual converges, but
+    the count of eigenvalues (and the completeness) cannot hold."""
+    track = dataclasses.replace(TRACK, n_bays=16)
+    starts = eigen._starts
+
+    def fewer(omega, Cm, shapes):
+        lam, X = starts(omega, Cm, shapes)
+        return lam[:-5], X[:, :-5]
+
+    monkeypatch.setattr(eigen, "_starts", fewer)
+    assert eigen.refined_modes(*_refine(track)) is None
+
+
+def test_completeness_check_sees_a_missing_mode():
+    model, md, Cm = _refine(TRACK)
+    lam, X, real = eigen.refined_modes(model, md, Cm)
+    K, C, M = model.K, model.C, model.M
+    assert eigen._complete(lam, X, real, K, C, M)
+    keep = np.arange(lam.size) != lam.size // 2
+    assert not eigen._complete(lam[keep], X[:, keep], real[keep], K, C, M)
+
+
+def test_symmetric_band_solve_is_the_sparse_solve():
+    """The unpivoted banded LDL^T of the iteration against SuperLU."""
+    from railcorr import _banded
+
+    model = trk.build(IRREGULAR)
+    bd = _banded.bands(model.K, model.C, model.M, model.bandwidth)
+    rng = np.random.default_rng(1)
+    b = rng.standard_normal(model.n_dof) + 1j * rng.standard_normal(
+        model.n_dof)
+    for lam in (-30.0 + 2j * np.pi * 250.0, -300.0 + 2j * np.pi * 9000.0):
+        T = (model.K + lam * model.C + lam * lam * model.M).tocsc()
+        W = np.empty((model.n_dof, model.bandwidth + 1), complex)
+        x = eigen._solve_symmetric(*bd.upper, bd.reach, lam, b, W)
+        ref = spla.spsolve(T, b)
+        assert np.linalg.norm(x - ref) < 1e-10 * np.linalg.norm(ref)
