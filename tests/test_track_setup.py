@@ -166,17 +166,35 @@ def test_unconverged_refinement_takes_the_dense_path(monkeypatch):
     assert cm.method == "dense" and cm.Vinv is not None
 
 
-def test_a_lost_mode_takes_the_dense_path(monkeypatch):
-    """Starts for all but one window's modes: every residual converges, but
-    the count of eigenvalues (and the completeness) cannot hold."""
-    track = dataclasses.replace(TRACK, n_bays=16)
+def _fewer_starts(monkeypatch, k=5):
+    """The top window's last ``k`` starts withheld: modes no start finds."""
     starts = eigen._starts
 
     def fewer(omega, Cm, shapes):
         lam, X = starts(omega, Cm, shapes)
-        return lam[:-5], X[:, :-5]
+        return lam[:-k], X[:, :-k]
 
     monkeypatch.setattr(eigen, "_starts", fewer)
+
+
+def test_modes_no_start_found_are_found(monkeypatch):
+    """Five starts withheld: the expansion's miss points at them
+    (eigen._missing), and every dense eigenvalue is found once."""
+    track = dataclasses.replace(TRACK, n_bays=16)
+    dense = pm.complex_modes(track, math.inf, "dense")
+    _fewer_starts(monkeypatch)
+    lam, X, real = eigen.refined_modes(*_refine(track))
+    d = np.abs(dense.lam[:, None] - lam[None, :])
+    assert np.unique(d.argmin(1)).size == dense.lam.size == lam.size
+    assert (d.min(1) / np.abs(dense.lam)).max() < 1e-9
+
+
+def test_a_lost_mode_takes_the_dense_path(monkeypatch):
+    """Five starts withheld and no search for them: every residual
+    converges, but the count of eigenvalues cannot hold."""
+    track = dataclasses.replace(TRACK, n_bays=16)
+    _fewer_starts(monkeypatch)
+    monkeypatch.setattr(eigen, "_missing", lambda lam, X, *a: (lam, X))
     assert eigen.refined_modes(*_refine(track)) is None
 
 

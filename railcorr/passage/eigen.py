@@ -229,7 +229,7 @@ def _deflate(y, lq, lf, Xf, MXf, CXf, nf):
 
 @_njit
 def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, lf, Xf, MXf, CXf,
-                nf, tol, max_iter):
+                nf, own_shift, tol, max_iter):
     """One column of :func:`_rqi`: ``(x, lam, resid, M x, C x, solves)``."""
     n = x.size
     W = np.empty((n, Ku.shape[1]), dtype=np.complex128)
@@ -239,10 +239,10 @@ def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, lf, Xf, MXf, CXf,
     counts = np.zeros(2, dtype=np.int64)
     one = np.empty(1, dtype=np.complex128)
     restart = nf > 0
-    if restart:
-        # a restart: the start cleared of the modes found, and its own
-        # Rayleigh quotient as the shift (the start's eigenvalue is often a
-        # found one, where the deflated solve loses its accuracy)
+    if restart and own_shift:
+        # the start cleared of the modes found, and its own Rayleigh
+        # quotient as the shift (the start's eigenvalue is often a found
+        # one, where the deflated solve loses its accuracy)
         _deflate(x, lq, lf, Xf, MXf, CXf, nf)
         x /= np.sqrt(np.sum(np.abs(x) ** 2))
         lq, rq = _quotient(Ku, Cu, Mu, x, lq, Ky, Cy, My)
@@ -277,7 +277,7 @@ def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, lf, Xf, MXf, CXf,
 
 @_njit
 def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
-         nf, tol, accept, max_iter):
+         nf, own_shift, tol, accept, max_iter):
     """Rayleigh quotient iteration of every column, one after the other.
 
     Each step solves ``T(lam) y = T'(lam) x`` by the unpivoted symmetric
@@ -296,7 +296,11 @@ def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
     (``x_a^T ((lam_a + lam_b) M + C) x_b = 0``), so the iteration finds a
     mode not yet found.  Each restart that converges (residual
     ``<= accept``) joins them (the arrays have room for it), so that two
-    restarts do not find the same mode.
+    restarts do not find the same mode.  ``own_shift``: a restart's first
+    shift is the Rayleigh quotient of its deflated start, not ``lam``
+    (which is often a mode found, where the deflated solve loses accuracy);
+    neither choice finds every mode on every track, so the caller
+    alternates them.
 
     Returns
     -------
@@ -309,7 +313,7 @@ def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
     for q in range(k):
         x, lq, rq, Mx, Cx, c = _rqi_column(
             Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, X[:, q].copy(), lam[q], lf, Xf,
-            MXf, CXf, nf, tol, max_iter)
+            MXf, CXf, nf, own_shift, tol, max_iter)
         lam[q], resid[q] = lq, rq
         X[:, q] = x
         counts += c
@@ -398,7 +402,7 @@ def refined_modes(model, undamped, Cm):
     with _blas.one_thread():    # dozens of small eig: one thread
         lam0, X0 = _starts(undamped.omega, Cm, undamped.shapes)
     X0 = X0 / np.linalg.norm(X0, axis=0)
-    def iterate(lam, X, found=None):
+    def iterate(lam, X, found=None, own_shift=False):
         """:func:`_rqi` (``found``: the modes to deflate, a restart)."""
         k = lam.size
         if found is None:
@@ -411,7 +415,8 @@ def refined_modes(model, undamped, Cm):
         lam, X, resid = _rqi(
             *bd.upper, bd.reach, Kb, Cb, Mb, kl, lam.copy(),
             np.asfortranarray(X), lf, Xf, np.asfortranarray(M @ Xf),
-            np.asfortranarray(C @ Xf), nf, 1e-14, RESIDUAL_TOL, MAX_ITER)[:3]
+            np.asfortranarray(C @ Xf), nf, own_shift, 1e-14, RESIDUAL_TOL,
+            MAX_ITER)[:3]
         # one of a conjugate pair found as the other: Im >= 0 kept
         low = lam.imag < 0
         lam[low], X[:, low] = np.conj(lam[low]), np.conj(X[:, low])
@@ -426,15 +431,19 @@ def refined_modes(model, undamped, Cm):
     if not np.all(resid <= RESIDUAL_TOL):
         return None
     dup = _duplicates(lam, X)
-    for _ in range(3):          # restart the starts that found a mode twice
+    for r in range(4):          # restart the starts that found a mode twice
         if not dup.any() or _count(lam[~dup]) >= 2 * n:
             break
         found = ~dup
         lam[dup], X[:, dup], resid[dup] = iterate(
-            lam0[dup], X0[:, dup], (lam[found], X[:, found]))
+            lam0[dup], X0[:, dup], (lam[found], X[:, found]), r % 2 == 1)
         dup = _duplicates(lam, X) | (resid > RESIDUAL_TOL)
     # a start too many (a window's count above its share) finds nothing new
     lam, X = lam[~dup], X[:, ~dup]
+    for _ in range(2):          # modes that no start found
+        if _count(lam) >= 2 * n:
+            break
+        lam, X = _missing(lam, X, undamped, Cm, iterate, K, C, M)
     if _count(lam) != 2 * n:
         return None
     real = _real(lam)
@@ -445,6 +454,39 @@ def refined_modes(model, undamped, Cm):
     if not _complete(lam, X, real, K, C, M):
         return None
     return lam, X, real
+
+
+def _missing(lam, X, undamped, Cm, iterate, K, C, M, n_try=4, seed=0):
+    """``lam, X`` with the modes that no start found, where they are found.
+
+    The modal expansion of a random state by the modes found
+    (:func:`_complete`) misses the part in the modes not found; projected
+    on the undamped modes, that part points at them: the ``n_try``
+    undamped modes where the most of the state is missed start a deflated
+    iteration (their own one-mode eigenvalue as the first guess), and the
+    converged ones that are new join.
+    """
+    real = _real(lam)
+    Xb = _biorthogonal(np.where(real, lam.real, lam), X, C, M)
+    Xb = Xb / np.sqrt(np.einsum("iq,iq->q", Xb, 2.0 * lam * (M @ Xb)
+                                + C @ Xb))
+    u = np.random.default_rng(seed).standard_normal(K.shape[0])
+    z = Xb.T @ (C @ u) + lam * (Xb.T @ (M @ u))
+    miss = u - (Xb @ (np.where(real, 1.0, 2.0) * z)).real
+    phi = undamped.shapes
+    share = np.abs(phi.T @ (M @ miss)) / (np.abs(phi.T @ (M @ u)) + 1e-300)
+    j = np.argsort(share)[::-1][:n_try]
+    om, c = undamped.omega[j], np.diag(Cm)[j]
+    lam_j = -0.5 * c + 1j * np.sqrt(np.maximum(om * om - 0.25 * c * c, 0.0))
+    X0 = phi[:, j].astype(complex)
+    Xu = X / np.linalg.norm(X, axis=0)
+    lam_n, X_n, res_n = iterate(lam_j, X0 / np.linalg.norm(X0, axis=0),
+                                (lam, Xu), True)
+    ok = res_n <= RESIDUAL_TOL
+    lam_a = np.concatenate([lam, lam_n[ok]])
+    X_a = np.concatenate([Xu, X_n[:, ok]], axis=1)
+    dup = _duplicates(lam_a, X_a)
+    return lam_a[~dup], X_a[:, ~dup]
 
 
 def _real(lam):
