@@ -106,8 +106,10 @@ def test_eigen_method_default_leaves_records_unchanged():
     from railcorr.cache import plain
 
     assert "eigen_method" not in plain(passage.Numerics())
-    assert plain(passage.Numerics(eigen_method="refined"))[
-        "eigen_method"] == "refined"
+    assert "eigen_method" not in plain(passage.Numerics(
+        eigen_method="refined"))              # the default
+    assert plain(passage.Numerics(eigen_method="dense"))[
+        "eigen_method"] == "dense"
 
 
 @pytest.mark.parametrize("name", list(VARIANTS))

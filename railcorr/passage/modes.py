@@ -110,7 +110,7 @@ def install(key, cm: _ComplexModes) -> None:
 
 
 def complex_modes(track: Track, f_max_hz: float,
-                  method: str = "dense") -> _ComplexModes:
+                  method: str = "refined") -> _ComplexModes:
     """Complex modes of the track reduced to its undamped modes < f_max_hz.
 
     Cached per (track, f_max_hz, method): every passage on the same track
@@ -121,10 +121,10 @@ def complex_modes(track: Track, f_max_hz: float,
     track : railcorr.params.Track
     f_max_hz : float, Hz
         Highest undamped mode kept (``inf``: all of them).
-    method : {"dense", "refined"}
-        ``"dense"`` (default): the reduced first-order problem by
+    method : {"refined", "dense"}
+        ``"dense"``: the reduced first-order problem by
         ``scipy.linalg.eig`` and an inverse, O(m^3).  ``"refined"``
-        (all modes only, ``f_max_hz = inf``): the damped modes refined from
+        (default; all modes only, ``f_max_hz = inf``): the damped modes refined from
         the undamped ones by Rayleigh quotient iteration on the banded FE
         matrices (:func:`railcorr.passage.eigen.refined_modes`; on the
         50-bay model 1.2-1.8 s against 31-47 s for "dense" at load average

@@ -116,14 +116,17 @@ class Numerics:
         wear (the spreading integrates what the 0.2 ms mean approximates;
         ``wear_offset`` then plays no part: the spreading carries its own
         centroid).
-    eigen_method : {"dense", "refined"}
+    eigen_method : {"refined", "dense"}
         How the fast solver finds the complex modes of the track
-        (:func:`railcorr.passage.complex_modes`): ``"dense"`` (default) the
-        reduced first-order problem by ``scipy.linalg.eig``; ``"refined"``
+        (:func:`railcorr.passage.complex_modes`): ``"refined"`` (default)
         the damped modes refined from the undamped ones on the banded FE
-        matrices (all modes only; the complex modes of a new 50-bay track
-        12-15x faster, the same modes to round-off: docs/model.md
-        Sect. 9.1).
+        matrices (all modes; with truncated modes, or when its checks fail,
+        the dense problem); ``"dense"`` the reduced first-order problem by
+        ``scipy.linalg.eig``.  The same modes to round-off (wear per band
+        within 1e-6 dB, tested; about 1e-8 dB measured), a new 50-bay
+        track's modes about 10x faster (docs/model.md Sect. 9.1).  The default
+        since issue 16; caches committed before it were computed by
+        "dense", and their records do not tell the two apart.
 
     contact_geometry : {"linearised", "envelope"}
         Where the wheel touches a rough rail (docs/model.md §9, "Contact
@@ -167,7 +170,7 @@ class Numerics:
                                metadata={"omit_default": True})
     wear_spreading: str = field(default="centre",
                                 metadata={"omit_default": True})
-    eigen_method: str = field(default="dense",
+    eigen_method: str = field(default="refined",
                               metadata={"omit_default": True})
     contact_geometry: str = field(default="linearised",
                                   metadata={"omit_default": True})
