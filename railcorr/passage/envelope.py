@@ -45,6 +45,7 @@ except ImportError:  # pragma: no cover
         return f
 
 __all__ = ["rolling_envelope", "lagrange4", "lagrange4_operators",
+           "lagrange4_stack", "lagrange4_weights",
            "sine_bridge_half_width", "bridged_gaps", "contact_maps"]
 
 
@@ -78,6 +79,37 @@ def lagrange4(values, s, dx=1.0):
                                                       dx)]
 
 
+def lagrange4_weights(s, m, dx=1.0):
+    """The nodes and weights of :func:`lagrange4`.
+
+    Returns
+    -------
+    i : numpy.ndarray of int, shape (n,)
+        ``floor(s)``: the row uses the nodes ``i-1 .. i+2``.
+    w0, w1, w2 : numpy.ndarray, shape (n, 4)
+        The weights of those nodes, in node order, for the value, the slope
+        and the curvature.
+    """
+    s = np.asarray(s, dtype=float)
+    m = int(m)
+    if s.ndim != 1:
+        raise ValueError(f"s must be 1-D, got shape {s.shape}")
+    if s.size and not (s.min() >= 1 and s.max() < m - 2):
+        raise ValueError(
+            f"s must lie in [1, m - 2) = [1, {m - 2}) (four nodes around "
+            f"each), got [{s.min():.6g}, {s.max():.6g}]")
+    i = np.floor(s).astype(np.intp)
+    t = s - i
+    w0 = np.stack([-t * (t - 1) * (t - 2) / 6, (t + 1) * (t - 1) * (t - 2) / 2,
+                   -(t + 1) * t * (t - 2) / 2, (t + 1) * t * (t - 1) / 6],
+                  axis=1)
+    w1 = np.stack([-(3 * t**2 - 6 * t + 2) / 6, (3 * t**2 - 4 * t - 1) / 2,
+                   -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6],
+                  axis=1) / dx
+    w2 = np.stack([-(t - 1), 3 * t - 2, -(3 * t - 1), t], axis=1) / dx**2
+    return i, w0, w1, w2
+
+
 def lagrange4_operators(s, m, dx=1.0, blocks=1):
     """The sparse matrices of :func:`lagrange4`: value, slope, curvature.
 
@@ -103,23 +135,7 @@ def lagrange4_operators(s, m, dx=1.0, blocks=1):
     -------
     list of scipy.sparse.csr_matrix, shape (blocks n, blocks m)
     """
-    s = np.asarray(s, dtype=float)
-    m = int(m)
-    if s.ndim != 1:
-        raise ValueError(f"s must be 1-D, got shape {s.shape}")
-    if s.size and not (s.min() >= 1 and s.max() < m - 2):
-        raise ValueError(
-            f"s must lie in [1, m - 2) = [1, {m - 2}) (four nodes around "
-            f"each), got [{s.min():.6g}, {s.max():.6g}]")
-    i = np.floor(s).astype(np.intp)
-    t = s - i
-    w0 = np.stack([-t * (t - 1) * (t - 2) / 6, (t + 1) * (t - 1) * (t - 2) / 2,
-                   -(t + 1) * t * (t - 2) / 2, (t + 1) * t * (t - 1) / 6],
-                  axis=1)
-    w1 = np.stack([-(3 * t**2 - 6 * t + 2) / 6, (3 * t**2 - 4 * t - 1) / 2,
-                   -(3 * t**2 - 2 * t - 2) / 2, (3 * t**2 - 1) / 6],
-                  axis=1) / dx
-    w2 = np.stack([-(t - 1), 3 * t - 2, -(3 * t - 1), t], axis=1) / dx**2
+    i, w0, w1, w2 = lagrange4_weights(s, m, dx)
     # int32 indices where they fit (scipy's own choice; no conversion)
     index = np.int32 if 4 * blocks * max(m, s.size) < 2 ** 31 else np.intp
     cols = (i[:, None] + np.arange(-1, 3)).astype(index)  # (n, 4), node order
@@ -129,6 +145,59 @@ def lagrange4_operators(s, m, dx=1.0, blocks=1):
     shape = (blocks * s.size, blocks * m)
     return [sparse.csr_matrix((np.tile(w.ravel(), blocks), cols, ptr),
                               shape=shape) for w in (w0, w1, w2)]
+
+
+@_njit
+def _lagrange4_apply(i, w0, w1, w2, values, out):
+    """``out[k] = op_k @ values`` for the three operators of
+    :func:`lagrange4_operators` (one set, ``blocks = 1``), compiled: each
+    output row sums the four weighted node rows in node order (the sparse
+    product's arithmetic), without building the matrices."""
+    n = i.shape[0]
+    c = values.shape[1]
+    for q in range(n):
+        b = i[q] - 1
+        for col in range(c):
+            v = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            for l in range(4):
+                x = values[b + l, col]
+                v += w0[q, l] * x
+                d1 += w1[q, l] * x
+                d2 += w2[q, l] * x
+            out[0, q, col] = v
+            out[1, q, col] = d1
+            out[2, q, col] = d2
+
+
+def lagrange4_stack(s, values, dx=1.0):
+    """:func:`lagrange4` of several sample sets at the same positions.
+
+    Parameters
+    ----------
+    s : numpy.ndarray, shape (n,)
+        Fractional sample indices, ``1 <= s < m - 2``.
+    values : numpy.ndarray, shape (P, m, c)
+        ``P`` sets of samples on the same grid.
+    dx : float
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, P, n, c)
+        Value, slope and curvature of each set: ``lagrange4(values[p], s,
+        dx)`` (the same arithmetic, compiled, without the sparse matrices).
+    """
+    values = np.ascontiguousarray(values, dtype=float)
+    P, m, c = values.shape
+    i, w0, w1, w2 = lagrange4_weights(s, m, dx)
+    out = np.empty((3, P, i.size, c))
+    for p in range(P):
+        part = np.empty((3, i.size, c))
+        _lagrange4_apply(i, np.ascontiguousarray(w0), np.ascontiguousarray(w1),
+                         np.ascontiguousarray(w2), values[p], part)
+        out[:, p] = part
+    return out
 
 
 @_njit

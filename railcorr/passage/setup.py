@@ -22,7 +22,7 @@ from scipy import signal
 from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
-from railcorr.passage.envelope import lagrange4_operators, rolling_envelope
+from railcorr.passage.envelope import lagrange4_stack, rolling_envelope
 from railcorr.passage.kernel import _HertzTables, _PatchRoughness, _Wheel
 from railcorr.passage.settings import (_check_time_step, contact_period,
                                        evaluation_window)
@@ -241,8 +241,8 @@ def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
 
     ``geometry="linearised"`` (the default, docs/model.md §9): the result
     is carried to the wheel positions by 4-point (cubic) Lagrange
-    interpolation (:func:`railcorr.passage.envelope.lagrange4_operators`,
-    one sparse product for the whole stack), which also gives the slope
+    interpolation (:func:`railcorr.passage.envelope.lagrange4_stack`,
+    compiled, all profiles at once), which also gives the slope
     and the curvature (errors O(dx^4), O(dx^3), O(dx^2) for the smooth
     filtered profile): all three at the wheel centre.
 
@@ -304,13 +304,8 @@ def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
                 for q, row in enumerate((0, 2, 3)):
                     tabs[q, p, :, j] = t[row]
         return tuple(tabs)
-    # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position:
-    # block-diagonal over the profiles, one product per table
-    ops = lagrange4_operators((x - grid_x0) / dx - i0, rf.shape[1], dx,
-                              blocks=n_prof)
-    flat = rf.reshape(n_prof * rf.shape[1], a_grid.size)
-    return tuple((op @ flat).reshape(n_prof, x.size, a_grid.size)
-                 for op in ops)
+    # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
+    return tuple(lagrange4_stack((x - grid_x0) / dx - i0, rf, dx))
 
 
 @functools.lru_cache(maxsize=16)
