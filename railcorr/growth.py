@@ -570,7 +570,12 @@ class _Shipping:
         self.payload = _track_modes(tracks, numerics)
         client = getattr(executor, "_client", None)   # distributed's executor
         if self.payload and callable(getattr(client, "scatter", None)):
-            self.payload = client.scatter(self.payload, broadcast=True)
+            # a key of its own (hash=False): scattered by content, a second
+            # run with the same modes would share the first run's key, and
+            # the first run's future, released, took the data with it
+            # ("Could not find data" on the second run)
+            self.payload = client.scatter(self.payload, broadcast=True,
+                                          hash=False)
 
     def submit(self, fn, *args, **kwargs):
         return self.executor.submit(_with_modes, self.payload, fn, *args,

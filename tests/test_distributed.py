@@ -30,9 +30,14 @@ def client():
 def test_grow_on_a_local_cluster_is_the_serial_run(client):
     serial = growth.grow(TRACK, params.PASSENGER_TRAFFIC, executor="serial",
                          **KW)
-    on_dask = growth.grow(TRACK, params.PASSENGER_TRAFFIC,
-                          executor=client.get_executor(), **KW)
+    ex = client.get_executor()
+    on_dask = growth.grow(TRACK, params.PASSENGER_TRAFFIC, executor=ex, **KW)
     assert np.array_equal(serial.spectra.to_numpy(),
+                          on_dask.spectra.to_numpy())
+    # a second run on the same executor ships the same modes again (its own
+    # scattered copy: the first run's, released, must not take it along)
+    again = growth.grow(TRACK, params.PASSENGER_TRAFFIC, executor=ex, **KW)
+    assert np.array_equal(again.spectra.to_numpy(),
                           on_dask.spectra.to_numpy())
     for a, b in zip(serial.wear, on_dask.wear):
         assert np.array_equal(a[0].r, b[0].r)

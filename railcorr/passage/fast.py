@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from railcorr import _blas
 from railcorr import track as trk
 from railcorr.params import Track
 from railcorr.passage.kernel import _fast_loop, _Path, _Start, _TrackModes
@@ -93,6 +94,54 @@ def _element_runs(S: _Setup, cm):
     return np.ascontiguousarray(elem), Gw, Gv
 
 
+def _kernel_inputs(S: _Setup, track: Track, numerics: Numerics):
+    """The modes, path and start of the kernel for the set-up ``S``.
+
+    The dense products here (the start state, the element tables) run on
+    one BLAS thread, so that they round the same in any process: a dask
+    worker's BLAS runs on one thread, the caller's perhaps on more
+    (threaded products split their sums differently).
+    """
+    f_max = numerics.f_max_hz if numerics.f_max_hz is not None else math.inf
+    cm = complex_modes(track, f_max, numerics.eigen_method)
+    with _blas.one_thread():
+        model = trk.build(track)
+        u0, v0, vw0 = _quasi_static_start(S, model)
+        z0 = cm.start(model, u0, v0)
+        e, g0m1, h = _step_weights(cm.lam, S.dt)
+        # the state predicted for step 1 from z0 under the static load and
+        # creep at x[0], and the modal rail displacement under the wheel there
+        d0 = S.dofs[0]
+        free = d0 >= 0
+        dd = np.where(free, d0, 0)
+        cin = np.where(free, S.nw[0] * S.n0 - S.head * S.npsi[0] * S.f0, 0.0)
+        # (the kernel's state is the weighted one, weight times z)
+        wz1 = cm.weight * (e * z0 + g0m1 * (cin @ cm.Lin[dd]))
+        g = cm.weight * h
+        w0 = float(np.where(free, S.nw[0], 0.0)
+                   @ ((cm.Rw[dd] * cm.weight) @ z0).real)
+        elem, Gw, Gv = _element_runs(S, cm)
+        path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs,
+                     nw=S.nw, npsi=S.npsi, g_el=S.g_el)
+        R_re, R_im, L_re, L_im = _mode_rows(
+            (track, f_max, numerics.eigen_method), cm)
+        modes = _TrackModes(
+            e_re=np.ascontiguousarray(e.real),
+            e_im=np.ascontiguousarray(e.imag),
+            g_re=np.ascontiguousarray(g.real),
+            g_im=np.ascontiguousarray(g.imag),
+            lam_re=np.ascontiguousarray(cm.lam.real),
+            lam_im=np.ascontiguousarray(cm.lam.imag),
+            R_re=R_re, R_im=R_im, L_re=L_re, L_im=L_im,
+            elem=elem, Gw=Gw, Gv=Gv, g_res=cm.g_res,
+            g_res_dx=cm.g_res_x[1] - cm.g_res_x[0], spacing=cm.spacing,
+            x_ref=model.centre_sleeper_x)
+        start = _Start(n0=S.n0, f0=S.f0, gamma0=S.gamma0, vw0=vw0, w0=w0,
+                       wz_re=np.ascontiguousarray(wz1.real),
+                       wz_im=np.ascontiguousarray(wz1.imag))
+        return cm, path, modes, start
+
+
 def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     """Every profile of ``S`` through the compiled loop.
 
@@ -104,40 +153,7 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics):
         unconverged contact solve (steps).
     info : dict
     """
-    f_max = numerics.f_max_hz if numerics.f_max_hz is not None else math.inf
-    cm = complex_modes(track, f_max, numerics.eigen_method)
-    model = trk.build(track)
-    u0, v0, vw0 = _quasi_static_start(S, model)
-    z0 = cm.start(model, u0, v0)
-    e, g0m1, h = _step_weights(cm.lam, S.dt)
-    # the state predicted for step 1 from z0 under the static load and creep
-    # at x[0], and the modal rail displacement under the wheel there
-    d0 = S.dofs[0]
-    free = d0 >= 0
-    dd = np.where(free, d0, 0)
-    cin = np.where(free, S.nw[0] * S.n0 - S.head * S.npsi[0] * S.f0, 0.0)
-    # (the kernel's state is the weighted one, weight times z)
-    wz1 = cm.weight * (e * z0 + g0m1 * (cin @ cm.Lin[dd]))
-    g = cm.weight * h
-    w0 = float(np.where(free, S.nw[0], 0.0)
-               @ ((cm.Rw[dd] * cm.weight) @ z0).real)
-    elem, Gw, Gv = _element_runs(S, cm)
-    path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs, nw=S.nw,
-                 npsi=S.npsi, g_el=S.g_el)
-    R_re, R_im, L_re, L_im = _mode_rows(
-        (track, f_max, numerics.eigen_method), cm)
-    modes = _TrackModes(
-        e_re=np.ascontiguousarray(e.real), e_im=np.ascontiguousarray(e.imag),
-        g_re=np.ascontiguousarray(g.real), g_im=np.ascontiguousarray(g.imag),
-        lam_re=np.ascontiguousarray(cm.lam.real),
-        lam_im=np.ascontiguousarray(cm.lam.imag),
-        R_re=R_re, R_im=R_im, L_re=L_re, L_im=L_im,
-        elem=elem, Gw=Gw, Gv=Gv, g_res=cm.g_res,
-        g_res_dx=cm.g_res_x[1] - cm.g_res_x[0], spacing=cm.spacing,
-        x_ref=model.centre_sleeper_x)
-    start = _Start(n0=S.n0, f0=S.f0, gamma0=S.gamma0, vw0=vw0, w0=w0,
-                   wz_re=np.ascontiguousarray(wz1.real),
-                   wz_im=np.ascontiguousarray(wz1.imag))
+    cm, path, modes, start = _kernel_inputs(S, track, numerics)
     roughness = S.patch_roughness()
     n_prof = roughness.r.shape[0]
     out = np.zeros((n_prof, 12, S.x.size))

@@ -17,7 +17,7 @@ import functools
 import numpy as np
 import pandas as pd
 
-from railcorr import checks
+from railcorr import _blas, checks
 from railcorr.roughness.bands import _check_nyquist, _check_positive
 from railcorr.roughness.profile import Profile
 from railcorr.roughness.spectrum import R_REF, check_spectrum
@@ -245,7 +245,8 @@ def _sum_of_sines(x0: float, dx: float, n: int, kappa: np.ndarray,
                               for ph in phases], axis=1)
         u = amp[:, None] * np.sin(arg)
         v = amp[:, None] * np.cos(arg)
-        block = cos_t @ u + sin_t @ v                  # (B, P nb)
+        with _blas.one_thread():   # the same sums in any process
+            block = cos_t @ u + sin_t @ v              # (B, P nb)
         nb = xb.size
         for j in range(n_prof):
             out[j, start * b:(start + nb) * b] = \
