@@ -148,11 +148,11 @@ def lagrange4_operators(s, m, dx=1.0, blocks=1):
 
 
 @_njit
-def _lagrange4_apply(i, w0, w1, w2, values, out):
-    """``out[k] = op_k @ values`` for the three operators of
-    :func:`lagrange4_operators` (one set, ``blocks = 1``), compiled: each
-    output row sums the four weighted node rows in node order (the sparse
-    product's arithmetic), without building the matrices."""
+def _lagrange4_apply(i, w0, w1, w2, values, v_out, d1_out, d2_out):
+    """The three operators of :func:`lagrange4_operators` (one set,
+    ``blocks = 1``) applied to ``values``, compiled: each output row sums
+    the four weighted node rows in node order (the sparse product's
+    arithmetic), without building the matrices."""
     n = i.shape[0]
     c = values.shape[1]
     for q in range(n):
@@ -166,9 +166,9 @@ def _lagrange4_apply(i, w0, w1, w2, values, out):
                 v += w0[q, l] * x
                 d1 += w1[q, l] * x
                 d2 += w2[q, l] * x
-            out[0, q, col] = v
-            out[1, q, col] = d1
-            out[2, q, col] = d2
+            v_out[q, col] = v
+            d1_out[q, col] = d1
+            d2_out[q, col] = d2
 
 
 def lagrange4_stack(s, values, dx=1.0):
@@ -188,15 +188,13 @@ def lagrange4_stack(s, values, dx=1.0):
         Value, slope and curvature of each set: ``lagrange4(values[p], s,
         dx)`` (the same arithmetic, compiled, without the sparse matrices).
     """
-    values = np.ascontiguousarray(values, dtype=float)
+    values = np.asarray(values, dtype=float)
     P, m, c = values.shape
     i, w0, w1, w2 = lagrange4_weights(s, m, dx)
     out = np.empty((3, P, i.size, c))
     for p in range(P):
-        part = np.empty((3, i.size, c))
-        _lagrange4_apply(i, np.ascontiguousarray(w0), np.ascontiguousarray(w1),
-                         np.ascontiguousarray(w2), values[p], part)
-        out[:, p] = part
+        _lagrange4_apply(i, w0, w1, w2, values[p], out[0, p], out[1, p],
+                         out[2, p])
     return out
 
 
