@@ -381,7 +381,7 @@ def _direct_filter_tables(profile, x0, taper, x, a_grid):
 
 def test_batched_filter_tables_equal_the_direct_per_profile_ones():
     """The filter tables of a batch (one FFT correlation over the stack of
-    profiles and semi-axes, one sparse Lagrange product) are the direct
+    profiles and semi-axes, one compiled Lagrange gather) are the direct
     per-profile arithmetic within 1e-12 of each table's largest value, and
     a profile's tables do not depend on the batch (bit for bit)."""
     from railcorr.passage import setup
@@ -422,11 +422,13 @@ def test_lagrange4_is_exact_for_a_cubic_and_refuses_outside_nodes():
     np.testing.assert_allclose(d1[:, 0], 3 * xq ** 2 - 2, rtol=0, atol=1e-9)
     np.testing.assert_allclose(d2[:, 0], 6 * xq, rtol=0, atol=1e-6)
     np.testing.assert_allclose(d1[:, 1], 6 * xq, rtol=0, atol=1e-9)
-    # block-diagonal: two stacked sets give each one's rows in turn
-    ops = envelope.lagrange4_operators(s, 40, dx, blocks=2)
-    both = ops[1] @ np.concatenate([values, 2 * values])
-    np.testing.assert_array_equal(both[:s.size], d1)
-    np.testing.assert_array_equal(both[s.size:], 2 * d1)   # exact scaling
+    # stacked: two sets give each one's rows, the same arithmetic
+    both = envelope.lagrange4_stack(s, np.stack([values, 2 * values]), dx)[1]
+    np.testing.assert_array_equal(both[0], d1)
+    np.testing.assert_array_equal(both[1], 2 * d1)   # exact scaling
+    # a 1-D set is the column of the 2-D one
+    np.testing.assert_array_equal(
+        envelope.lagrange4(values[:, 0], s, dx)[1], d1[:, 0])
     with pytest.raises(ValueError, match=r"s must lie in \[1, m - 2\)"):
         envelope.lagrange4(values, [0.5, 2.0], dx)
     with pytest.raises(ValueError, match=r"s must lie in"):

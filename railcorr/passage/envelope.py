@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 import pandas as pd
-from scipy import optimize, sparse
+from scipy import optimize
 
 from railcorr import checks
 
@@ -44,8 +44,8 @@ except ImportError:  # pragma: no cover
     def _njit(f):
         return f
 
-__all__ = ["rolling_envelope", "lagrange4", "lagrange4_operators",
-           "lagrange4_stack", "lagrange4_weights",
+__all__ = ["rolling_envelope", "lagrange4", "lagrange4_stack",
+           "lagrange4_weights",
            "sine_bridge_half_width", "bridged_gaps", "contact_maps"]
 
 
@@ -69,14 +69,13 @@ def lagrange4(values, s, dx=1.0):
 
     Notes
     -----
-    Applied as the sparse matrices of :func:`lagrange4_operators` (four
-    weights a row, summed in node order: the same arithmetic as the
-    gather-and-sum it replaced, bit for bit, without its (4, n, c) work
-    arrays).
+    :func:`lagrange4_stack` of one set: four weights a row
+    (:func:`lagrange4_weights`), summed in node order.
     """
     values = np.asarray(values, dtype=float)
-    return [op @ values for op in lagrange4_operators(s, values.shape[0],
-                                                      dx)]
+    flat = values.ndim == 1
+    tabs = lagrange4_stack(s, values.reshape(1, values.shape[0], -1), dx)
+    return [t[0, :, 0] if flat else t[0] for t in tabs]
 
 
 def lagrange4_weights(s, m, dx=1.0):
@@ -110,49 +109,11 @@ def lagrange4_weights(s, m, dx=1.0):
     return i, w0, w1, w2
 
 
-def lagrange4_operators(s, m, dx=1.0, blocks=1):
-    """The sparse matrices of :func:`lagrange4`: value, slope, curvature.
-
-    Row ``q`` holds the four weights of the nodes ``i-1 .. i+2`` around
-    ``i = floor(s[q])``; ``op @ values`` interpolates samples ``values``
-    (shape (m,) or (m, c)).  With ``blocks = P`` the matrices are block
-    diagonal, P copies along the diagonal: applied to P stacked sample
-    sets (shape (P m, c)) they give each set's rows in turn (shape
-    (P n, c)), the same arithmetic per set.
-
-    Parameters
-    ----------
-    s : numpy.ndarray, shape (n,)
-        Fractional sample indices, ``1 <= s < m - 2``.
-    m : int
-        Samples of one set.
-    dx : float
-        Grid spacing.
-    blocks : int
-        Sample sets stacked, >= 1.
-
-    Returns
-    -------
-    list of scipy.sparse.csr_matrix, shape (blocks n, blocks m)
-    """
-    i, w0, w1, w2 = lagrange4_weights(s, m, dx)
-    # int32 indices where they fit (scipy's own choice; no conversion)
-    index = np.int32 if 4 * blocks * max(m, s.size) < 2 ** 31 else np.intp
-    cols = (i[:, None] + np.arange(-1, 3)).astype(index)  # (n, 4), node order
-    cols = (cols[None] + (m * np.arange(blocks, dtype=index))[:, None, None]
-            ).ravel()
-    ptr = 4 * np.arange(blocks * s.size + 1, dtype=index)
-    shape = (blocks * s.size, blocks * m)
-    return [sparse.csr_matrix((np.tile(w.ravel(), blocks), cols, ptr),
-                              shape=shape) for w in (w0, w1, w2)]
-
-
 @_njit
 def _lagrange4_apply(i, w0, w1, w2, values, v_out, d1_out, d2_out):
-    """The three operators of :func:`lagrange4_operators` (one set,
-    ``blocks = 1``) applied to ``values``, compiled: each output row sums
-    the four weighted node rows in node order (the sparse product's
-    arithmetic), without building the matrices."""
+    """Value, slope and curvature of ``values`` at the nodes ``i`` and
+    weights ``w0, w1, w2`` of :func:`lagrange4_weights`, compiled: each
+    output row sums the four weighted node rows in node order."""
     n = i.shape[0]
     c = values.shape[1]
     for q in range(n):
@@ -186,7 +147,7 @@ def lagrange4_stack(s, values, dx=1.0):
     -------
     numpy.ndarray, shape (3, P, n, c)
         Value, slope and curvature of each set: ``lagrange4(values[p], s,
-        dx)`` (the same arithmetic, compiled, without the sparse matrices).
+        dx)``.
     """
     values = np.asarray(values, dtype=float)
     P, m, c = values.shape

@@ -203,8 +203,7 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
         n0=n0, f0=f0, gamma0=gamma0)
 
 
-def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None,
-                   out=None):
+def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None):
     """Patch-filtered roughness, slope and curvature along the wheel path.
 
     One profile's tables (:func:`_filter_tables_many`, which a passage
@@ -213,17 +212,11 @@ def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None,
     Returns
     -------
     r, r1, r2 : numpy.ndarray, shape (x.size, a_grid.size)
-        Filtered roughness (m), slope (-) and curvature (1/m); written into
-        ``out`` (shape (3, x.size, a_grid.size)) when given.
+        Filtered roughness (m), slope (-) and curvature (1/m).
     """
-    tabs = [t[0] for t in _filter_tables_many(
+    return [t[0] for t in _filter_tables_many(
         float(profile.x[0]), profile.dx, np.asarray(profile.r)[None], x,
         np.asarray(a_grid, dtype=float), geometry, radius)]
-    if out is None:
-        return tabs
-    for t, o in zip(tabs, out):
-        o[...] = t
-    return out
 
 
 def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
