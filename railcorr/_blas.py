@@ -1,4 +1,5 @@
-"""The BLAS on one thread for railcorr's dense eigenproblems (private).
+"""The BLAS on one thread for railcorr's dense eigenproblems and for the
+products whose rounding must not depend on the process (private).
 
 A threaded BLAS synchronises its threads at every block of a factorisation;
 on a loaded machine (other processes on the cores, or a pool of workers, one
@@ -6,8 +7,10 @@ per core) the threads wait for each other.  Measured on the 2-core machine
 at load average 2-5: the undamped generalised eigenproblem of the 50-bay
 track (1,048 DOFs, ``scipy.linalg.eigh`` driver ``gvd``) 0.6 s on one
 thread against 17 s on two, and the 128 x 128 ``eig`` windows of
-:mod:`railcorr.passage.eigen` 30x slower on two threads.  On one thread
-they also round the same wherever they run.
+the refined eigen method (railcorr.passage.eigen) 30x slower on two threads.  On one thread
+they also round the same wherever they run: the passage's start state and
+element tables and the synthesis's block products use it for that (a dask
+worker's BLAS runs on one thread, the caller's perhaps on more).
 """
 
 from __future__ import annotations

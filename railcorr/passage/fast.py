@@ -29,15 +29,15 @@ def _mode_rows(key, cm):
     input ``Lin``, real and imaginary parts apart (contiguous, for the
     kernel), kept while ``key`` has these modes (modes shipped by
     :func:`railcorr.passage.modes.install` replace them).  Where the input
-    is the output (refined modes are scaled so) the kernel gets the same
-    arrays twice, and reads each row once.
+    is the output (refined modes are scaled so, and ``cm.Lin is cm.Rw``)
+    the kernel gets the same arrays twice, and reads each row once.
     """
     hit = _ROWS.get(key)
     if hit is not None and hit[0] is cm:
         return hit[1]
     R_re = np.ascontiguousarray(cm.Rw.real)
     R_im = np.ascontiguousarray(cm.Rw.imag)
-    if np.array_equal(cm.Lin, cm.Rw):
+    if cm.Lin is cm.Rw:
         rows = (R_re, R_im, R_re, R_im)
     else:
         rows = (R_re, R_im, np.ascontiguousarray(cm.Lin.real),

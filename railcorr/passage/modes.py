@@ -150,9 +150,10 @@ def _complex_modes(track, f_max_hz, method):
     md = _modes(track, f_max_hz)
     lam, weight, Lin, Rw, Vinv, how = _damped(model, md, method)
     xr, g_res = _residual_flexibility(model, md)
-    return _ComplexModes(lam=lam, weight=weight,
-                         Lin=np.ascontiguousarray(Lin),
-                         Rw=np.ascontiguousarray(Rw),
+    same = Rw is Lin      # refined: the input is the output, one array
+    Lin = np.ascontiguousarray(Lin)
+    Rw = Lin if same else np.ascontiguousarray(Rw)
+    return _ComplexModes(lam=lam, weight=weight, Lin=Lin, Rw=Rw,
                          Vinv=(None if Vinv is None
                                else np.ascontiguousarray(Vinv)),
                          g_res_x=xr - model.centre_sleeper_x,
