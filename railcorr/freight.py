@@ -253,6 +253,7 @@ def linear_peaks(reads: Sequence[Reading],
         the paper's band wins).
     """
     speeds = _speeds(speeds_kmh)
+    peaks = paper_peaks()
     rows = []
     for rd in reads:
         checks.instance("reads[]", rd, Reading)
@@ -262,7 +263,7 @@ def linear_peaks(reads: Sequence[Reading],
                                       contact=rd.contact, numerics=numerics,
                                       n_positions=n_positions,
                                       n_points=n_points)["wear_db"]
-            paper = paper_peaks().get(v)
+            paper = peaks.get(v)
             rows.append({"reading": rd.label, "parameter": rd.parameter,
                          "speed_kmh": v, "a_mm": 1e3 * op.a,
                          "b_mm": 1e3 * op.b, **_peak(ws, paper),
@@ -780,14 +781,14 @@ def transient_creep_check(track: Track, cases: Sequence[tuple], *,
         lv = linear.wear_spectrum(track, ws, v, contact=contact,
                                   numerics=numerics, n_positions=n_positions,
                                   n_points=n_points)["wear_db"]
-        att = transient_creep_bound(ws, contact=contact)["attenuation_db"]
+        bound = transient_creep_bound(ws, contact=contact)
+        att = bound["attenuation_db"]
         tr = lv + att.reindex(lv.index).to_numpy()
         steady = float(rough.nominal_mm([lv.idxmax()])[0])
         rows[label] = {
             "paper_mm": paper, "steady_peak_mm": steady,
             "transient_peak_mm": float(rough.nominal_mm([tr.idxmax()])[0]),
-            "relaxation_mm": float(transient_creep_bound(
-                ws, contact=contact)["relaxation_mm"].iloc[0]),
+            "relaxation_mm": float(bound["relaxation_mm"].iloc[0]),
             "tilt_db": float(att.loc[lv.idxmax()]
                              - att.loc[rough.band_centre(0.080)])}
     return pd.DataFrame.from_dict(rows, orient="index").rename_axis("case")

@@ -52,9 +52,8 @@ from railcorr import wear as wr
 from railcorr.cache import (RESULTS_DIR, cached_table, parameter_hash,
                             plain, read_table, write_pair)
 from railcorr.params import CONTACT, WEAR, Contact, Track, Traffic, Wear
-from railcorr.validity import (DIAGNOSTIC_KEYS, ENVELOPE_KEYS, VALIDITY,
-                               RailcorrWarning, Validity, check_levels,
-                               step_verdict)
+from railcorr.validity import (VALIDITY, RailcorrWarning, Validity,
+                               check_levels, counted_keys, step_verdict)
 
 __all__ = ["GrowthResult", "grow", "parameter_record", "parameter_hash",
            "cached_table", "cached_grow", "read_cached_grow",
@@ -255,43 +254,34 @@ def _levels(setups, lam_min, lam_max, rs=None):
                                   lambda_min_m=lam_min, lambda_max_m=lam_max)
 
 
-def _drawn(traffic, table):
-    """The drawn passages of ``table`` (:func:`railcorr.traffic.draws`):
-    (class, plain values) per row."""
-    return [(traffic[c], tuple(float(v) for v in row))
-            for (c, _), row in zip(table.index, table.to_numpy())]
-
-
-def _batch_key(wheelset, speed_kmh, numerics):
-    """Passages that can share one compiled loop (:func:`_batch_depths`).
-
-    The same wheelset, speed and numerics (hence time step and path): only
-    their rails differ.  A drawn passage (traffic scatter) has its own
-    wheelset and speed: the realisations of a step share it, so it is
-    batched over them.
-    """
-    return (wheelset, float(speed_kmh), numerics)
-
-
 def _batch_jobs(track, traffic, table, setups, per_step, contact, wear):
-    """The passages of a step, one job per :func:`_batch_key`.
+    """The passages of a step, one job per passages that can share one
+    compiled loop (:func:`_batch_depths`).
 
-    ``table`` is the step's drawn passages (:func:`railcorr.traffic.draws`,
-    shared by the realisations ``setups``).  Returns the jobs for
-    :func:`_batch_depths` and, per job, the (realisation, drawn passage) of
-    each of its passages (the passage's row in ``table``).
+    Those are the passages with the same wheelset, speed and numerics
+    (hence time step and path): only their rails differ.  A drawn passage
+    (traffic scatter) has its own wheelset and speed: the realisations of a
+    step share it, so it is batched over them.  ``table`` is the step's
+    drawn passages (:func:`railcorr.traffic.draws`, shared by the
+    realisations ``setups``).  Returns the jobs for :func:`_batch_depths`
+    and, per job, the (realisation, drawn passage) of each of its passages
+    (the passage's row in ``table``).
     """
-    draws = _drawn(traffic, table)
+    # each drawn passage: its wheelset, speed and scale (passages in the
+    # step times the drawn weight 1/K), the same in every realisation
+    draws = []
+    for (c, _), row in zip(table.index, table.to_numpy()):
+        t = traffic[c]
+        speed_kmh, load, traction, radius, weight = (float(v) for v in row)
+        draws.append((trf.passage_wheelset(t.wheelset, load, traction,
+                                           radius), speed_kmh,
+                      t.passages_per_year * per_step * weight))
     groups, scales = {}, {}
     for i, s in enumerate(setups):
-        for j, (t, (speed_kmh, load, traction, radius, weight)) in \
-                enumerate(draws):
-            wheelset = trf.passage_wheelset(t.wheelset, load, traction,
-                                            radius)
-            key = _batch_key(wheelset, speed_kmh, s.wide)
-            groups.setdefault(key, []).append((i, j))
-            # passages in the step times the drawn weight (1/K)
-            scales[i, j] = t.passages_per_year * per_step * weight
+        for j, (wheelset, speed_kmh, scale) in enumerate(draws):
+            groups.setdefault((wheelset, speed_kmh, s.wide), []).append(
+                (i, j))
+            scales[i, j] = scale
     jobs = []
     for (wheelset, speed_kmh, wide), who in groups.items():
         s0 = setups[who[0][0]]
@@ -837,10 +827,8 @@ def step_table(years, per_year, reported, changes, diags) -> pd.DataFrame:
                         "reported": np.asarray(reported, dtype=bool),
                         "max_change_db": np.asarray(changes, dtype=float)},
                        index=pd.Index(range(len(years)), name="step"))
-    keys = ("passage_steps",) + DIAGNOSTIC_KEYS
-    # the envelope geometry's counts, where its passages made them
-    keys += tuple(k for k in ENVELOPE_KEYS
-                  if any(k in dk for d in diags for dk in d))
+    keys = ("passage_steps",) + counted_keys(
+        lambda k: any(k in dk for d in diags for dk in d))
     for key in keys:
         col = [0] + [max(int(d[k - 1].get(key, 0)) for d in diags)
                      for k in range(1, len(years))]

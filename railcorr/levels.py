@@ -33,8 +33,8 @@ import pandas as pd
 from railcorr import growth, linear, params, passage
 from railcorr import roughness as rough
 from railcorr.cache import cached_table, plain, read_table
-from railcorr.validity import (DIAGNOSTIC_KEYS, ENVELOPE_KEYS, VALIDITY,
-                               Validity, step_verdict)
+from railcorr.validity import (VALIDITY, Validity, counted_keys,
+                               step_verdict)
 
 __all__ = ["OFFSETS_DB", "SWITCHES", "SPREADINGS", "PERMISSIVE",
            "level_study", "linear_levels", "cached_level_study",
@@ -147,8 +147,7 @@ def level_study(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
                             for r in g.realisation_spectra])
             diag = g.diagnostics
             step = [d[0] for d in diag]     # the year's one step, per realisation
-            keys = DIAGNOSTIC_KEYS + tuple(  # the envelope's, where counted
-                k for k in ENVELOPE_KEYS if any(k in d for d in step))
+            keys = counted_keys(lambda k: any(k in d for d in step))
             shares = {f"share_{k}": max(d.get(k, 0) / max(
                 d.get("passage_steps", 1), 1) for d in step) for k in keys}
             valid = not step_verdict(step, VALIDITY)
@@ -320,11 +319,10 @@ def growth_law_fits(mean: pd.DataFrame, steps: pd.DataFrame,
         levels ``exponential_<i>``/``additive_<i>`` at every step ``i``.
     """
     t = steps["years"].to_numpy(dtype=float)
-    nominal = rough.nominal_mm(mean.index)
     rows = {}
     for mm in bands_mm:
-        i = int(np.argmin(np.abs(np.asarray(nominal) - mm)))
-        level = mean.iloc[i].to_numpy(dtype=float)
+        level = mean.iloc[rough.nearest_band(mean.index, mm)].to_numpy(
+            dtype=float)
         g, l0 = np.polyfit(t, level, 1)
         exp_fit = l0 + g * t
         amp = 10 ** (level / 20)
@@ -392,17 +390,12 @@ def spreading_transfer(wavelengths_m, traffic=params.PASSENGER_TRAFFIC,
         ``spread: Carter``, ``spread: uniform`` (``20 log10 |H|``), and the
         attributes ``a0_m``, ``q0``.
     """
-    from railcorr import contact as hz
     from railcorr import wear as wr
 
-    ws = traffic.wheelset
     lam = np.asarray(wavelengths_m, dtype=float)
     k = 2 * np.pi / lam
-    n0 = ws.static_load
-    co = hz.hertz_coefficients(1.0 / ws.wheel_radius,
-                               hz.curvature_sum_across(contact), contact)
-    a0 = float(co.alpha) * n0 ** (1 / 3)
-    q0 = ws.traction_per_wheel / (contact.friction * n0)
+    op = linear.operating_point(traffic.wheelset, contact)
+    a0, q0 = op.a, op.traction_ratio
     half = 0.5 * params.kmh(traffic.speed_kmh) * averaging_window
     out = pd.DataFrame({
         "paper 0.2 ms mean": np.sinc(k * half / np.pi),

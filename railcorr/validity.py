@@ -69,7 +69,7 @@ import numpy as np
 from railcorr import checks
 
 __all__ = ["RailcorrWarning", "Validity", "VALIDITY", "DIAGNOSTIC_KEYS",
-           "ENVELOPE_KEYS", "step_verdict"]
+           "ENVELOPE_KEYS", "counted_keys", "step_verdict"]
 
 
 class RailcorrWarning(UserWarning):
@@ -84,6 +84,13 @@ DIAGNOSTIC_KEYS = ("lost_contact_steps", "unconverged_contact_steps",
 #: The diagnostics of the envelope contact geometry only
 #: (``Numerics.contact_geometry = "envelope"``); absent counts are zero.
 ENVELOPE_KEYS = ("bridged_rail_steps",)
+
+
+def counted_keys(counted) -> tuple:
+    """:data:`DIAGNOSTIC_KEYS`, and the :data:`ENVELOPE_KEYS` for which
+    ``counted(key)`` is true (the envelope geometry's counts, where its
+    passages made them)."""
+    return DIAGNOSTIC_KEYS + tuple(k for k in ENVELOPE_KEYS if counted(k))
 
 
 @dataclass(frozen=True)

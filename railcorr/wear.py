@@ -48,7 +48,7 @@ import functools
 import numpy as np
 
 __all__ = ["depth_rate", "depth_rate_linearised", "carter_power_centroid",
-           "wear_offset", "moving_mean", "deposit", "spread",
+           "traction_ratio", "wear_offset", "moving_mean", "deposit", "spread",
            "spread_transfer", "resistance_factor", "AVERAGING_WINDOW",
            "SPREADINGS"]
 
@@ -178,6 +178,14 @@ def carter_power_centroid(traction_ratio):
     return np.interp(q, qt, off)
 
 
+def traction_ratio(creep_force, normal_force, friction):
+    """``|F| / (mu N)`` at each step; 1 (full slip) where ``N <= 0``."""
+    N = np.asarray(normal_force, dtype=float)
+    F = np.abs(np.asarray(creep_force, dtype=float))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(N > 0, F / (friction * N), 1.0)
+
+
 def wear_offset(model, a, creep_force, normal_force, friction):
     """Offset of the wear centre from the contact centre, m.
 
@@ -204,10 +212,7 @@ def wear_offset(model, a, creep_force, normal_force, friction):
             raise ValueError(
                 f"wear_offset model must be 'carter', 'none' or a number, "
                 f"got {model!r}")
-        N = np.asarray(normal_force, dtype=float)
-        F = np.abs(np.asarray(creep_force, dtype=float))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            q = np.where(N > 0, F / (friction * N), 1.0)
+        q = traction_ratio(creep_force, normal_force, friction)
         return carter_power_centroid(np.clip(q, 0.0, 1.0)) * a
     factor = float(model)
     if not -1.0 <= factor <= 1.0:

@@ -260,7 +260,7 @@ def valid_years(steps: pd.DataFrame, years_requested: float) -> dict:
 
 
 def _band(index, mm):
-    return index[np.argmin(np.abs(np.asarray(rough.nominal_mm(index)) - mm))]
+    return index[rough.nearest_band(index, mm)]
 
 
 def site_table(mean: pd.DataFrame, steps: pd.DataFrame,
@@ -362,8 +362,7 @@ def validity_shares(steps: pd.DataFrame, validity=None) -> pd.DataFrame:
 
     v = val.VALIDITY if validity is None else validity
     n = steps["max_passage_steps"].where(steps["max_passage_steps"] > 0)
-    keys = val.DIAGNOSTIC_KEYS + tuple(      # the envelope's, where counted
-        k for k in val.ENVELOPE_KEYS if f"max_{k}" in steps)
+    keys = val.counted_keys(lambda k: f"max_{k}" in steps)
     tab = pd.DataFrame({k: steps[f"max_{k}"] / n for k in keys})
     tab.index = [f"{y:.4g}" for y in steps["years"]]
     tab.loc["threshold"] = pd.Series(v.thresholds())

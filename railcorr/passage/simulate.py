@@ -286,8 +286,7 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
         depth_grid, reversals = wr.deposit(x_wear, wr.moving_mean(
             depth, n_avg), grid, max_gap)
     else:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            q = np.where(N > 0, np.abs(F) / (contact.friction * N), 1.0)
+        q = wr.traction_ratio(F, N, contact.friction)
         x_wear = x_contact
         depth_grid = wr.spread(x_contact, depth, vc * S.dt, a, q, grid,
                                numerics.wear_spreading)

@@ -342,11 +342,9 @@ def plot_growth_law(mean: pd.DataFrame, steps: pd.DataFrame,
     """
     t = steps["years"].to_numpy(dtype=float)
     n = t.size
-    nominal = np.asarray(rough.nominal_mm(mean.index))
     fig, ax = plt.subplots(figsize=(6.5, 4.0), layout="constrained")
     for c, (mm, row) in enumerate(fits.iterrows()):
-        i = int(np.argmin(np.abs(nominal - mm)))
-        ax.plot(t, mean.iloc[i], "o", color=f"C{c}", ms=4,
+        ax.plot(t, mean.iloc[rough.nearest_band(mean.index, mm)], "o", color=f"C{c}", ms=4,
                 label=f"{mm:g} mm (model)")
         ax.plot(t, [row[f"exponential_{k}"] for k in range(n)], "-",
                 color=f"C{c}", lw=1.2)

@@ -35,7 +35,7 @@ sections 3, 4 and 9.
 """
 
 from railcorr.roughness.bands import (
-    bands, band_centre, nominal_mm, min_record_length,
+    bands, band_centre, nominal_mm, nearest_band, min_record_length,
     longest_resolvable_band)
 from railcorr.roughness.spectrum import (
     R_REF, initial_spectrum, spectrum_from_table, average_spectra,
@@ -56,7 +56,7 @@ from railcorr.roughness.reference import iso3095_limit, cnossos_contact_filter
 
 __all__ = [
     "R_REF", "DEFAULT_N_PER_BAND", "GRID_TOLERANCE", "bands",
-    "band_centre", "nominal_mm", "min_record_length",
+    "band_centre", "nominal_mm", "nearest_band", "min_record_length",
     "longest_resolvable_band", "initial_spectrum", "spectrum_from_table",
     "Profile", "synthesize", "synthesize_many", "band_levels",
     "band_levels_many",

@@ -135,6 +135,19 @@ def nominal_mm(wavelength_m: Iterable[float]) -> np.ndarray:
     return _nominal_mm(n)
 
 
+def nearest_band(wavelength_m: Iterable[float], mm: float) -> int:
+    """Position of the band whose nominal label is nearest ``mm``.
+
+    Parameters
+    ----------
+    wavelength_m : array_like of float, m
+        Band centres, e.g. a spectrum's index.
+    mm : float, mm
+        A nominal label, e.g. 31.5.
+    """
+    return int(np.argmin(np.abs(nominal_mm(wavelength_m) - mm)))
+
+
 def min_record_length(lambda_max_m: float) -> float:
     """Shortest record that resolves the band of ``lambda_max_m``, m.
 
