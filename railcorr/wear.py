@@ -130,9 +130,7 @@ def _carter_table(n: int = 401):
     offset = np.empty(n)
     xi = np.polynomial.legendre.leggauss(64)
     for i, qi in enumerate(q):
-        c = np.sqrt(max(1.0 - qi, 0.0))      # adhesion half-length / a
-        d = 1.0 - c                           # adhesion-zone centre / a
-        lo, hi = -1.0, d - c                  # slip zone (trailing edge)
+        lo, hi, d, c = (float(v) for v in _carter_zone(qi))
         if hi - lo < 1e-12:
             offset[i] = -1.0
             continue
@@ -141,8 +139,7 @@ def _carter_table(n: int = 401):
         w = 0.5 * xi[1]
         x = lo + (hi - lo) * s**2
         jac = 2.0 * (hi - lo) * s
-        dens = np.sqrt(np.clip(1.0 - x**2, 0, None)) * np.sqrt(
-            np.clip((x - d) ** 2 - c**2, 0, None))
+        dens = _carter_density(x, d, c)
         m0 = np.sum(w * jac * dens)
         m1 = np.sum(w * jac * dens * x)
         offset[i] = m1 / m0 if m0 > 0 else -1.0
@@ -227,10 +224,20 @@ SPREADINGS = ("centre", "carter", "uniform")
 
 
 def _carter_zone(q):
-    """Carter's slip zone ``[lo, hi]`` (units of a) and its d, c."""
+    """Carter's slip zone ``[lo, hi]`` (units of a, at the trailing edge),
+    the adhesion zone's centre ``d`` and half-length ``c`` (units of a) at
+    the traction ratio ``q``."""
     c = np.sqrt(np.clip(1.0 - np.asarray(q, dtype=float), 0.0, 1.0))
     d = 1.0 - c
     return np.full_like(c, -1.0), d - c, d, c
+
+
+def _carter_density(x, d, c):
+    """Carter's frictional power density at ``x`` (units of a), up to a
+    factor: the traction ``sqrt(1 - x^2)`` times the micro-slip
+    ``sqrt((x - d)^2 - c^2)``."""
+    return np.sqrt(np.clip(1.0 - x**2, 0, None)) * np.sqrt(
+        np.clip((x - d) ** 2 - c**2, 0, None))
 
 
 @functools.lru_cache(maxsize=1)
@@ -252,8 +259,7 @@ def _carter_cdf(n_q: int = 401, n_s: int = 257):
         # fine sub-grid in s^2 resolves the square-root ends
         u = np.linspace(0.0, 1.0, 8 * n_s) ** 2
         x = lo + (hi - lo) * u
-        dens = np.sqrt(np.clip(1.0 - x**2, 0, None)) * np.sqrt(
-            np.clip((x - d) ** 2 - c**2, 0, None))
+        dens = _carter_density(x, d, c)
         cum = np.concatenate([[0.0], np.cumsum(
             0.5 * (dens[1:] + dens[:-1]) * np.diff(u))])
         cdf[i] = np.interp(s, u, cum / cum[-1])
