@@ -344,7 +344,8 @@ def plot_growth_law(mean: pd.DataFrame, steps: pd.DataFrame,
     n = t.size
     fig, ax = plt.subplots(figsize=(6.5, 4.0), layout="constrained")
     for c, (mm, row) in enumerate(fits.iterrows()):
-        ax.plot(t, mean.iloc[rough.nearest_band(mean.index, mm)], "o", color=f"C{c}", ms=4,
+        i = rough.nearest_band(mean.index, mm)
+        ax.plot(t, mean.iloc[i], "o", color=f"C{c}", ms=4,
                 label=f"{mm:g} mm (model)")
         ax.plot(t, [row[f"exponential_{k}"] for k in range(n)], "-",
                 color=f"C{c}", lw=1.2)
