@@ -9,8 +9,10 @@ A *new* track is the Silent Track with another pad stiffness (nothing
 cached).  Its set-up split: FE build, undamped modes (all of them), damped
 modes (``Numerics.eigen_method`` "dense": ``scipy.linalg.eig`` of the
 reduced first-order system; "refined": railcorr.passage.eigen), the
-residual flexibility at the contact point, and the passage tables (wheel
-path, filtered roughness, Hertz tables, start state, element tables); the
+residual of the modes above the basis (``Numerics.f_max_hz``: the static
+flexibility among the DOFs of the elements crossed, one sparse solve) and
+the passage tables (wheel path, filtered roughness, Hertz tables, start
+state, element tables); the
 total is the time to the first passage, which is printed beside it (not in
 the total).  Targets (issue 16): a new 50-bay track <= 2 s to its first
 passage; peak memory < 1 GB per worker.  Wall-clock, one run each (a new
@@ -95,25 +97,26 @@ def setup_split(n_bays, irregular, method):
     tracemalloc.start()
     model, t_fe = _timed(lambda: trk.build(tr))
     _, t_und = _timed(lambda: pm._modes(tr, math.inf))
-    with _Clock("_damped") as damped, \
-            _Clock("_residual_flexibility") as residual:
-        cm, t_cm = _timed(lambda: pm.complex_modes(tr, math.inf, method))
+    f_max = math.inf if numerics.f_max_hz is None else numerics.f_max_hz
+    with _Clock("_damped") as damped:
+        cm, t_cm = _timed(lambda: pm.complex_modes(tr, f_max, method))
 
     def tables():
         S = _prepare(tr, params.ICM3_PASSENGER, [prof],
                      params.PASSENGER_TRAFFIC.speed, params.CONTACT, numerics)
         u0, v0, _ = _quasi_static_start(S, model)
         cm.start(model, u0, v0)
-        pm._element_tables(S.dofs, cm, S.dt)
+        pm._element_tables(S.dofs, cm, S.dt, model)
 
-    _, t_tab = _timed(tables)
+    with _Clock("_static_blocks") as residual:
+        _, t_tab = _timed(tables)
     peak = tracemalloc.get_traced_memory()[1] / 1e9
     tracemalloc.stop()
     _, t_pass = _timed(lambda: passage.simulate(
         tr, params.ICM3_PASSENGER, prof, numerics=numerics))
     return dict(fe=t_fe, undamped=t_und, damped=damped.seconds,
                 residual=residual.seconds,
-                other=t_cm - damped.seconds - residual.seconds, tables=t_tab,
+                other=t_cm - damped.seconds, tables=t_tab - residual.seconds,
                 total=t_fe + t_und + t_cm + t_tab, passage=t_pass,
                 peak_gb=peak, method=cm.method, n_dof=model.n_dof, load=load)
 

@@ -76,12 +76,14 @@ def test_smooth_rail_carries_the_static_load(smooth_run):
         WHEEL.traction_per_wheel, rel=2e-3)
 
 
-def test_slow_wheel_deflection_is_the_static_one():
+@pytest.mark.parametrize("f_max_hz", [None, 2000.0])
+def test_slow_wheel_deflection_is_the_static_one(f_max_hz):
     """At walking pace the wheel deflection is the static FE rail deflection
-    plus the Hertz approach, above a sleeper and at midspan."""
+    plus the Hertz approach, above a sleeper and at midspan; on a basis cut
+    at 2 kHz too (the residual carries the static part of the rest)."""
     import scipy.sparse.linalg as spla
 
-    nm = passage.Numerics(evaluated_bays=2, dt=2e-5)
+    nm = passage.Numerics(evaluated_bays=2, dt=2e-5, f_max_hz=f_max_hz)
     res = passage.simulate(TRACK, WHEEL, _smooth(TRACK), speed_kmh=5.0,
                            numerics=nm)
     model = trk.build(TRACK)
@@ -187,6 +189,75 @@ def test_fast_and_reference_solvers_agree(rough_runs):
     sf = passage.wear_spectrum([f], lambda_max_m=0.1)
     sr = passage.wear_spectrum([r], lambda_max_m=0.1)
     assert np.abs(sf - sr).max() < 0.5
+
+
+# ---------------------------------------------------------------------------
+# the truncated basis and its residual
+# ---------------------------------------------------------------------------
+
+def test_every_mode_leaves_no_residual():
+    """Over every mode the modes' static parts sum to K^-1 (the residual
+    flexibility is round-off) and their instantaneous velocity per unit
+    force, sum_q weight_q Re(Rw_q Lin_q^T), to zero: a force changes an
+    acceleration, not a velocity, at once."""
+    from railcorr.passage import modes
+
+    model = trk.build(TRACK)
+    cm = modes.complex_modes(TRACK, np.inf)
+    x = model.centre_sleeper_x + np.linspace(0.0, TRACK.sleeper.spacing, 7)
+    rows = model.rail_shape(x)[0]
+    _, gw, _, gr = modes._element_tables(rows, cm, 1e-5, model)
+    k_inv = modes._static_blocks(model, rows)
+    assert np.abs(gr).max() < 1e-9 * np.abs(k_inv).max()
+    R = cm.Rw[np.where(rows >= 0, rows, 0)] * (rows >= 0)[:, :, None]
+    d = np.einsum("eiq,ejq,q->eij", R, R, cm.weight).real
+    assert np.abs(d).max() < 1e-9 * np.abs(
+        np.einsum("eiq,ejq,q->eij", R, R, cm.weight / np.abs(cm.lam))).max()
+    # a cut basis leaves a residual that is not round-off
+    cut = modes.complex_modes(TRACK, 4000.0)
+    gr_cut = modes._element_tables(rows, cut, 1e-5, model)[3]
+    assert np.abs(gr_cut).max() > 1e-3 * np.abs(k_inv).max()
+
+
+@pytest.fixture(scope="module")
+def bases():
+    """The same rough passage on every mode and on bases cut at 16 and
+    6 kHz."""
+    prof = _rough(TRACK)
+    return {f: passage.simulate(TRACK, WHEEL, prof, numerics=dataclasses.replace(
+        SHORT, f_max_hz=f)) for f in (None, 16000.0, 6000.0)}
+
+
+def test_truncated_basis_keeps_the_wear_spectrum(bases):
+    """The 16 kHz basis: wear within 0.08 dB per band, 10-100 mm, of every
+    mode's on 4 bays (the gate against the reference is 0.12 dB), with 60 %
+    of the modes; 6 kHz within 0.15 dB."""
+    s = {f: passage.wear_spectrum([r], lambda_min_m=0.010, lambda_max_m=0.1)
+         for f, r in bases.items()}
+    assert np.abs(s[16000.0] - s[None]).max() < 0.08
+    assert np.abs(s[6000.0] - s[None]).max() < 0.15
+    n = {f: r.diagnostics["modes"] for f, r in bases.items()}
+    assert n[6000.0] < n[16000.0] < 0.7 * n[None]
+
+
+def test_truncated_basis_keeps_the_rail_surface_velocity():
+    """On a smooth rail the rail surface velocity h psi_dot is the load
+    crossing sleepers and elements; the residual's rotation rate is taken
+    at the material point under the wheel, so a 16 kHz basis keeps its
+    1/3-octave bands, 10-100 mm, within 0.25 dB of every mode's (its rate
+    along the moving point instead, v d/dx of the flexibility read there,
+    puts errors of 1-2.4 dB at the element-passing harmonics)."""
+    runs = [passage.simulate(TRACK, WHEEL, _smooth(TRACK),
+                             numerics=dataclasses.replace(SHORT, f_max_hz=f))
+            for f in (None, 16000.0)]
+    sel = _in_window(runs[0])
+
+    def bands(r):
+        us = r.rail_surface_velocity[sel]
+        return rough.band_levels(r.x[sel] - r.x[sel][0], us - us.mean(),
+                                 lambda_min_m=0.010, lambda_max_m=0.100)
+
+    assert np.abs(bands(runs[1]) - bands(runs[0])).max() < 0.25
 
 
 def test_time_step_convergence():
@@ -480,16 +551,18 @@ def test_element_tables_are_reused_only_for_the_same_modes_and_step():
     S = setup._prepare(TRACK, WHEEL, [_smooth(TRACK)], speed, params.CONTACT,
                        SHORT)
     cm = modes.complex_modes(TRACK, np.inf)
+    model = trk.build(TRACK)
     fast._TABLES.clear()
-    e1, gw1, gv1 = fast._element_runs(S, cm)
-    e2, gw2, gv2 = fast._element_runs(S, cm)
-    assert gw2 is gw1 and gv2 is gv1                      # reused
+    e1, gw1, gv1, gr1 = fast._element_runs(S, cm, model)
+    e2, gw2, gv2, gr2 = fast._element_runs(S, cm, model)
+    assert gw2 is gw1 and gv2 is gv1 and gr2 is gr1       # reused
     np.testing.assert_array_equal(e1, e2)
     fast._TABLES.clear()
-    _, gw3, gv3 = fast._element_runs(S, cm)               # afresh
+    _, gw3, gv3, gr3 = fast._element_runs(S, cm, model)   # afresh
     np.testing.assert_array_equal(gw3, gw1)
     np.testing.assert_array_equal(gv3, gv1)
+    np.testing.assert_array_equal(gr3, gr1)
     S2 = dataclasses.replace(S, dt=S.dt / 2)
-    _, gw4, _ = fast._element_runs(S2, cm)
+    _, gw4, _, _ = fast._element_runs(S2, cm, model)
     assert gw4 is not gw1
     assert not np.allclose(gw4, gw1, rtol=1e-3, atol=0)  # G1 depends on dt

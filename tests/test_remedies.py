@@ -140,16 +140,22 @@ def test_irregular_static_deflection_is_bounded_by_the_regular_tracks():
     assert ballast.sum() == pytest.approx(1e5, rel=5e-3)
 
 
-def test_passage_on_an_irregular_track_runs_and_refuses_truncated_modes():
+def test_passage_on_an_irregular_track_runs_on_every_basis():
+    """Random spacing takes the regular track's path: the residual of the
+    truncated modes is per element, so the 16 kHz basis is within the
+    truncation's accuracy of every mode there too."""
     t = remedies.random_spacing(dataclasses.replace(BASE, n_bays=16), seed=4)
-    num = passage.Numerics(evaluated_bays=2)
+    num = passage.Numerics(evaluated_bays=2, f_max_hz=None)
     prof = rough.synthesize(rough.initial_spectrum(), length_m=t.length, seed=1)
-    res = passage.simulate(t, params.ICM3_PASSENGER, prof, numerics=num)
-    assert np.isfinite(res.wear_depth).all() and res.wear_depth.max() > 0
-    assert res.diagnostics["unconverged_contact_steps"] == 0
-    with pytest.raises(ValueError, match="f_max_hz .* regular track"):
-        passage.simulate(t, params.ICM3_PASSENGER, prof,
-                         numerics=dataclasses.replace(num, f_max_hz=5000.0))
+    runs = [passage.simulate(t, params.ICM3_PASSENGER, prof,
+                             numerics=dataclasses.replace(num, f_max_hz=f))
+            for f in (None, 16000.0)]
+    for res in runs:
+        assert np.isfinite(res.wear_depth).all() and res.wear_depth.max() > 0
+        assert res.diagnostics["unconverged_contact_steps"] == 0
+    assert runs[1].diagnostics["modes"] < runs[0].diagnostics["modes"]
+    bands = [passage.wear_spectrum([r], lambda_max_m=0.1) for r in runs]
+    assert np.abs(bands[1] - bands[0]).max() < 0.1
 
 
 # -- rail damping -----------------------------------------------------------

@@ -89,10 +89,20 @@ def test_refined_passage_wear_is_the_dense_one(track):
             < 1e-7 * np.abs(a.wear_depth).max())
 
 
-def test_truncated_modes_take_the_dense_path():
-    cm = pm.complex_modes(TRACK, 4000.0, "refined")
-    assert cm.method == "dense"
-    assert cm.lam.size == trk.modes(TRACK, 4000.0).frequencies_hz.size
+@pytest.mark.parametrize("method", ["refined", "dense"])
+def test_truncated_modes_are_the_full_modes_below_the_cutoff(method):
+    """Truncation keeps exact modes of the whole track, those with
+    |lam| / 2 pi below f_max_hz, by either method, not modes of a reduced
+    model."""
+    every = pm.complex_modes(TRACK, math.inf, method)
+    cut = pm.complex_modes(TRACK, 4000.0, method)
+    keep = np.abs(every.lam) < 2 * np.pi * 4000.0
+    assert 0 < cut.lam.size == keep.sum() < every.lam.size
+    np.testing.assert_array_equal(cut.lam, every.lam[keep])
+    np.testing.assert_array_equal(cut.Lin, every.Lin[:, keep])
+    assert cut.method == every.method and (cut.Rw is cut.Lin) == (
+        every.Rw is every.Lin)
+    assert pm.complex_modes(TRACK, 4000.0, method) is cut       # cached
 
 
 def test_eigen_method_is_checked():

@@ -23,7 +23,8 @@ from railcorr.passage.modes import complex_modes
 from railcorr.passage.result import (PassageResult, startup_transient,
                                      wear_spectrum)
 from railcorr.passage.settings import (DT_MAX, DT_SHORTEST_WAVELENGTH,
-                                       DT_STEPS_PER_WAVELENGTH, Numerics,
+                                       DT_STEPS_PER_WAVELENGTH, EVERY_MODE,
+                                       Numerics,
                                        contact_period, evaluation_window,
                                        max_time_step)
 from railcorr.passage.setup import element_flexibility
@@ -37,6 +38,6 @@ del _cls
 __all__ = ["Numerics", "PassageResult", "simulate", "simulate_many",
            "wear_spectrum",
            "startup_transient", "max_time_step", "DT_MAX",
-           "DT_STEPS_PER_WAVELENGTH", "DT_SHORTEST_WAVELENGTH",
+           "DT_STEPS_PER_WAVELENGTH", "DT_SHORTEST_WAVELENGTH", "EVERY_MODE",
            "evaluation_window", "contact_period", "element_flexibility",
            "complex_modes", "Case", "PAPER_CASES", "profiles", "run_cases"]

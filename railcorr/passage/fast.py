@@ -68,7 +68,7 @@ def _step_weights(lam, dt):
 _TABLES: dict = {}
 
 
-def _element_runs(S: _Setup, cm):
+def _element_runs(S: _Setup, cm, model):
     """:func:`_element_tables` over the runs of steps in one element.
 
     The wheel stays hundreds of steps in an element: the tables are made
@@ -88,10 +88,10 @@ def _element_runs(S: _Setup, cm):
     if hit is None or hit[0] is not cm:
         if len(_TABLES) >= 8:
             _TABLES.pop(next(iter(_TABLES)))
-        hit = _TABLES[key] = (cm, *_element_tables(rows, cm, S.dt))
-    _, elem, Gw, Gv = hit
+        hit = _TABLES[key] = (cm, *_element_tables(rows, cm, S.dt, model))
+    _, elem, Gw, Gv, Gr = hit
     elem = np.repeat(elem, np.diff(np.append(first, n)))
-    return np.ascontiguousarray(elem), Gw, Gv
+    return np.ascontiguousarray(elem), Gw, Gv, Gr
 
 
 def _kernel_inputs(S: _Setup, track: Track, numerics: Numerics):
@@ -120,9 +120,9 @@ def _kernel_inputs(S: _Setup, track: Track, numerics: Numerics):
         g = cm.weight * h
         w0 = float(np.where(free, S.nw[0], 0.0)
                    @ ((cm.Rw[dd] * cm.weight) @ z0).real)
-        elem, Gw, Gv = _element_runs(S, cm)
+        elem, Gw, Gv, Gr = _element_runs(S, cm, model)
         path = _Path(x=S.x_load, dt=S.dt, speed=S.speed, dofs=S.dofs,
-                     nw=S.nw, npsi=S.npsi, g_el=S.g_el)
+                     nw=S.nw, npsi=S.npsi, dnpsi=S.dnpsi, g_el=S.g_el)
         R_re, R_im, L_re, L_im = _mode_rows(
             (track, f_max, numerics.eigen_method), cm)
         modes = _TrackModes(
@@ -133,9 +133,7 @@ def _kernel_inputs(S: _Setup, track: Track, numerics: Numerics):
             lam_re=np.ascontiguousarray(cm.lam.real),
             lam_im=np.ascontiguousarray(cm.lam.imag),
             R_re=R_re, R_im=R_im, L_re=L_re, L_im=L_im,
-            elem=elem, Gw=Gw, Gv=Gv, g_res=cm.g_res,
-            g_res_dx=cm.g_res_x[1] - cm.g_res_x[0], spacing=cm.spacing,
-            x_ref=model.centre_sleeper_x)
+            elem=elem, Gw=Gw, Gv=Gv, Gr=Gr)
         start = _Start(n0=S.n0, f0=S.f0, gamma0=S.gamma0, vw0=vw0, w0=w0,
                        wz_re=np.ascontiguousarray(wz1.real),
                        wz_im=np.ascontiguousarray(wz1.imag))

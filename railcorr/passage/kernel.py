@@ -2,9 +2,9 @@
 
 The fast solver's loop (:func:`_fast_loop`): complex-mode superposition of
 the track (paper Sect. 4; Igeland 1996, Nielsen and Igeland 1995), every
-complex mode advanced by its exact first-order-hold update, the residual
-flexibility of the truncated modes and the in-element flexibility added at
-the contact point.  The wheel and the contact at the end of each step, used
+complex mode advanced by its exact first-order-hold update, the residual of
+the truncated modes and the in-element flexibility added at the contact
+point.  The wheel and the contact at the end of each step, used
 by both solvers: the roughness under the patch and the Hertz coefficients
 at the along-rail curvature (:func:`_contact_inputs`), the implicit solution
 of the Hertz law and the Shen-Hedrick-Elkins creep law
@@ -49,6 +49,7 @@ class _Path(NamedTuple):
     dofs: np.ndarray     # (n, 4) rail DOFs of the element under the load
     nw: np.ndarray       # (n, 4) displacement shape functions N_w
     npsi: np.ndarray     # (n, 4) rotation shape functions N_psi
+    dnpsi: np.ndarray    # (n, 4) d N_psi / dx, 1/m
     g_el: np.ndarray     # (n,) in-element flexibility, m/N
 
 
@@ -78,11 +79,10 @@ class _TrackModes(NamedTuple):
     L_im: np.ndarray
     elem: np.ndarray     # (n,) row of the element tables at each step
     Gw: np.ndarray       # (n_el, 4, 4) instantaneous flexibility: w
-    Gv: np.ndarray       # (n_el, 4, 4) and psi_dot, per force
-    g_res: np.ndarray    # (3, m) residual flexibility over one bay
-    g_res_dx: float      # its spacing, m
-    spacing: float       # bay length, m
-    x_ref: float         # the bay's origin (a sleeper), m
+    Gv: np.ndarray       # (n_el, 4, 4) and psi_dot, per force (the
+                         # residual's included)
+    Gr: np.ndarray       # (n_el, 4, 4) static flexibility of the modes
+                         # not kept (modes._element_tables)
 
 
 class _PatchRoughness(NamedTuple):
@@ -353,15 +353,14 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     the next one and forms the outputs there.  A profile's arithmetic does
     not depend on the others, nor on how many run together.
     """
-    x, dt, speed, dofs, nw, npsi, g_el = path
-    (e_re, e_im, g_re, g_im, lam_re, lam_im, R_re, R_im, L_re, L_im, elem,
-     Gw, Gv, g_res, g_res_dx, spacing, x_ref) = modes
+    x, dt, speed, dofs, nw, npsi, dnpsi, g_el = path
+    elem, Gw, Gv, Gr = modes.elem, modes.Gw, modes.Gv, modes.Gr
     a_grid, r_all, r1_all, r2_all = roughness
     radius, head = wheel.radius, wheel.head
     n0, f0, gamma0, vw0 = start.n0, start.f0, start.gamma0, start.vw0
     n_prof = r_all.shape[0]
     n_steps = x.shape[0]
-    k = e_re.shape[0]
+    k = modes.e_re.shape[0]
     wz_re = np.empty((n_prof, k))            # state predicted for the step
     wz_im = np.empty((n_prof, k))
     for j in range(n_prof):
@@ -378,12 +377,9 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     counts[:, :] = 0
 
     # ---- start: the static load and creep at x[0], the same on every rail
-    xb = (x[0] - x_ref) % spacing
-    gres = _interp_uniform(0.0, g_res_dx, g_res[0], xb) + g_el[0]
-    gres_pw = _interp_uniform(0.0, g_res_dx, g_res[1], xb)
-    gres_pp = _interp_uniform(0.0, g_res_dx, g_res[2], xb)
-    psi_res = np.full(n_prof, gres_pw * n0 - head * gres_pp * f0)
-    w_r = start.w0 + gres * n0 - head * gres_pw * f0
+    r_ww, r_wp, r_pw, r_pp, _, _ = _residual(0, elem, Gr, nw, npsi, dnpsi)
+    psi_res = np.full(n_prof, r_pw * n0 - head * r_pp * f0)
+    w_r = start.w0 + (r_ww + g_el[0]) * n0 - head * r_wp * f0
     for j in range(n_prof):
         res = _contact_inputs(0, 0.0, (a_grid, r_all[j], r1_all[j],
                                        r2_all[j]), hertz, radius)
@@ -396,11 +392,14 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
         _advance(-1, 1, dofs, nw, npsi, head, modes, n_c, f_c, wz_re,
                  wz_im, rw_z, rv_z)
     for i in range(1, n_steps):
-        # instantaneous flexibilities of the element, contracted with the
-        # shape functions, and the residual (truncated modes, quasi-static)
-        # and in-element parts, the same for every profile:
-        # w = rw_z + (g_ww + gres) N - head (g_wf + gres_pw) F
-        # psi_dot = rv_z + g_pw N - head g_pf F + d/dt(psi_res)
+        # instantaneous flexibilities of the element (the kept modes' and
+        # the residual's), contracted with the shape functions, and the
+        # in-element flexibility, the same for every profile:
+        # w = rw_z + (g_ww + g_el) N - head g_wf F
+        # psi_dot = rv_z + g_pw N - head g_pf F - psi_res / dt
+        #           - v (a_pw N - head a_pp F)
+        # (psi_res: the residual's rotation at the last step; the last
+        # term takes out its change with the point it is read at)
         g_ww = 0.0
         g_wf = 0.0
         g_pw = 0.0
@@ -412,10 +411,12 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
                 g_wf += nw[i, j] * Gw[el, j, l] * npsi[i, l]
                 g_pw += npsi[i, j] * Gv[el, j, l] * nw[i, l]
                 g_pf += npsi[i, j] * Gv[el, j, l] * npsi[i, l]
-        xb = (x[i] - x_ref) % spacing
-        gres = _interp_uniform(0.0, g_res_dx, g_res[0], xb) + g_el[i]
-        gres_pw = _interp_uniform(0.0, g_res_dx, g_res[1], xb)
-        gres_pp = _interp_uniform(0.0, g_res_dx, g_res[2], xb)
+        _, _, r_pw, r_pp, a_pw, a_pp = _residual(i, elem, Gr, nw, npsi,
+                                                 dnpsi)
+        v_load = (x[i] - x[i - 1]) / dt   # 0 for a fixed load
+        c_ww = g_ww + g_el[i]
+        c_pw = g_pw - v_load * a_pw
+        c_pf = -head * (g_pf - v_load * a_pp)
         for j in range(n_prof):
             res = _contact_inputs(i, a_prev[j], (a_grid, r_all[j], r1_all[j],
                                                  r2_all[j]), hertz, radius)
@@ -423,10 +424,8 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
             counts[j, 1] += res[8]
             counts[j, 2] += res[9]
             rail = _RailAtWheel(
-                w_star=rw_z[j], c_ww=g_ww + gres,
-                c_wf=-head * (g_wf + gres_pw),
-                p_star=rv_z[j] - psi_res[j] / dt, c_pw=g_pw + gres_pw / dt,
-                c_pf=-head * (g_pf + gres_pp / dt))
+                w_star=rw_z[j], c_ww=c_ww, c_wf=-head * g_wf,
+                p_star=rv_z[j] - psi_res[j] / dt, c_pw=c_pw, c_pf=c_pf)
             nj, fj, zw[j], vw[j], omega[j], gam, w_rj, psid, ok = _wheel_step(
                 dt, speed, zw[j], vw[j], omega[j], n_c[j], f_c[j],
                 rail.w_star, rail.c_ww, rail.c_wf, rail.p_star, rail.c_pw,
@@ -435,7 +434,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
                 radius, head, hertz.lin_load, hertz.tension)
             n_c[j] = nj
             f_c[j] = fj
-            psi_res[j] = gres_pw * nj - head * gres_pp * fj
+            psi_res[j] = r_pw * nj - head * r_pp * fj
             a_prev[j] = _end_of_step(out[j], i, nj, fj, gam, alpha, beta,
                                      zw[j], w_rj, head * psid, r, r1, r2, kx)
             counts[j, 0] += nj <= 0.0
@@ -443,6 +442,30 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
         if i + 1 < n_steps:
             _advance(i, i + 1, dofs, nw, npsi, head, modes, n_c, f_c, wz_re,
                      wz_im, rw_z, rv_z)
+
+
+@_njit
+def _residual(i, elem, Gr, nw, npsi, dnpsi):
+    """The residual flexibility ``Gr`` of the element at step ``i``,
+    contracted with the shape functions there: ``w`` and ``psi`` per force
+    and per moment (``r_ww, r_wp, r_pw, r_pp``) and the change of ``psi``
+    per force and per moment with the point it is read at
+    (``a_pw, a_pp``, with ``d N_psi / dx``)."""
+    el = elem[i]
+    r_ww = r_wp = r_pw = r_pp = a_pw = a_pp = 0.0
+    for l in range(4):
+        gn = 0.0    # Gr N_w: the residual's DOFs per unit force
+        gm = 0.0    # Gr N_psi: per unit moment
+        for j in range(4):
+            gn += Gr[el, l, j] * nw[i, j]
+            gm += Gr[el, l, j] * npsi[i, j]
+        r_ww += nw[i, l] * gn
+        r_wp += nw[i, l] * gm
+        r_pw += npsi[i, l] * gn
+        r_pp += npsi[i, l] * gm
+        a_pw += dnpsi[i, l] * gn
+        a_pp += dnpsi[i, l] * gm
+    return r_ww, r_wp, r_pw, r_pp, a_pw, a_pp
 
 
 @_njit
@@ -462,8 +485,9 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
     ``psi``).  ``a``, ``b``, ``c_w`` and ``lam c_v`` are formed once per
     block of modes for all profiles, which then run over the block in turn.
     """
-    (e_re, e_im, g_re, g_im, lam_re, lam_im, R_re, R_im, L_re, L_im, elem,
-     Gw, Gv, g_res, g_res_dx, spacing, x_ref) = modes
+    e_re, e_im, g_re, g_im = modes.e_re, modes.e_im, modes.g_re, modes.g_im
+    lam_re, lam_im = modes.lam_re, modes.lam_im
+    R_re, R_im, L_re, L_im = modes.R_re, modes.R_im, modes.L_re, modes.L_im
     n_prof = wz_re.shape[0]
     k = e_re.shape[0]
     b = _BLOCK

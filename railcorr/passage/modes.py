@@ -1,11 +1,14 @@
 """Complex modes of the track for the fast solver (paper Sect. 4).
 
-The undamped FE modes below ``f_max_hz`` reduce the track; the
-non-proportional damping is kept by diagonalising the reduced first-order
-system; the static flexibility of the truncated modes at the contact point
-is tabulated over one bay (residual-flexibility correction), and the
-instantaneous flexibility of each element the wheel crosses
-(:func:`_element_tables`).  Igeland 1996; Nielsen and Igeland 1995.
+The damped (complex) modes of the FE track, with the non-proportional
+damping of pads and ballast kept exactly; below ``f_max_hz`` only, the
+modes above it replaced at the contact point by their residual: the static
+flexibility they add, the instantaneous rotation rate they add (their
+feed-through) and, for the rotation rate read at the moving contact
+point, the change of that flexibility with the point it is read at
+(:func:`_element_tables`, with the instantaneous flexibility of each
+element the wheel crosses).  Igeland 1996; Nielsen and Igeland 1995;
+docs/model.md §9.2.
 """
 
 from __future__ import annotations
@@ -33,11 +36,6 @@ class _ComplexModes:
                          # part is lam times its displacement part)
     Vinv: np.ndarray     # (k, 2 m) modal state -> complex-mode state
                          # (None when refined: see start)
-    g_res_x: np.ndarray  # positions in one bay for the residual flexibility
-    g_res: np.ndarray    # (3, n) residual static flexibility there:
-                         # w/force (m/N), psi/force = w/moment (1/N),
-                         # psi/moment (1/(N m))
-    spacing: float
     n_modes: int
     method: str = "dense"  # how the damped problem was solved
     shapes: np.ndarray = None  # (n_dof, m) the undamped modes (dense)
@@ -111,7 +109,7 @@ def install(key, cm: _ComplexModes) -> None:
 
 def complex_modes(track: Track, f_max_hz: float,
                   method: str = "refined") -> _ComplexModes:
-    """Complex modes of the track reduced to its undamped modes < f_max_hz.
+    """Complex modes of the track, those below ``f_max_hz``.
 
     Cached per (track, f_max_hz, method): every passage on the same track
     reuses them; modes shipped by :func:`install` are used as they are.
@@ -120,18 +118,22 @@ def complex_modes(track: Track, f_max_hz: float,
     ----------
     track : railcorr.params.Track
     f_max_hz : float, Hz
-        Highest undamped mode kept (``inf``: all of them).
+        The modes kept: those whose undamped natural frequency ``|lam| /
+        2 pi`` is below it (``inf``: all of them).  Truncation drops damped
+        modes of the whole track (the kept ones are exact modes of the full
+        model, not modes of a reduced one); the fast solver puts the dropped
+        ones back at the contact point as their residual
+        (:func:`_element_tables`).
     method : {"refined", "dense"}
-        ``"dense"``: the reduced first-order problem by
-        ``scipy.linalg.eig`` and an inverse, O(m^3).  ``"refined"``
-        (default; all modes only, ``f_max_hz = inf``): the damped modes refined from
-        the undamped ones by Rayleigh quotient iteration on the banded FE
-        matrices (:func:`railcorr.passage.eigen.refined_modes`; on the
-        50-bay model 1.2-1.8 s against 31-47 s for "dense" at load average
-        4-5, benchmarks/bench_track_setup.py; the same modes to
-        round-off), with the
-        dense problem as the fall-back when its checks fail or modes are
-        truncated.
+        How the damped problem of all modes is solved.  ``"dense"``: the
+        first-order problem in the undamped modes by ``scipy.linalg.eig``
+        and an inverse, O(m^3).  ``"refined"`` (default): the damped modes
+        refined from the undamped ones by Rayleigh quotient iteration on the
+        banded FE matrices (:func:`railcorr.passage.eigen.refined_modes`; on
+        the 50-bay model 1.2-1.8 s against 31-47 s for "dense" at load
+        average 4-5, benchmarks/bench_track_setup.py; the same modes to
+        round-off), with the dense problem as the fall-back when its checks
+        fail.
 
     Returns
     -------
@@ -139,28 +141,39 @@ def complex_modes(track: Track, f_max_hz: float,
     """
     checks.choice("method", method, EIGEN_METHODS)
     shipped = _SHIPPED.get((track, f_max_hz, method))
-    return shipped if shipped is not None else _complex_modes(
-        track, f_max_hz, method)
+    if shipped is not None:
+        return shipped
+    every = _complex_modes(track, method)
+    return every if f_max_hz == np.inf else _below(every, f_max_hz)
 
 
 @functools.lru_cache(maxsize=8)
-def _complex_modes(track, f_max_hz, method):
-    """:func:`complex_modes`, computed here and cached."""
+def _below(every: _ComplexModes, f_max_hz: float) -> _ComplexModes:
+    """The modes of ``every`` whose ``|lam|`` is below ``2 pi f_max_hz``."""
+    keep = np.abs(every.lam) < 2.0 * np.pi * f_max_hz
+    Lin = np.ascontiguousarray(every.Lin[:, keep])
+    Rw = Lin if every.Rw is every.Lin else np.ascontiguousarray(
+        every.Rw[:, keep])
+    return _ComplexModes(
+        lam=every.lam[keep], weight=every.weight[keep], Lin=Lin, Rw=Rw,
+        Vinv=(None if every.Vinv is None
+              else np.ascontiguousarray(every.Vinv[keep])),
+        n_modes=int(keep.sum()), method=every.method, shapes=every.shapes)
+
+
+@functools.lru_cache(maxsize=8)
+def _complex_modes(track, method):
+    """Every complex mode of ``track`` (:func:`complex_modes`), cached."""
     model = trk.build(track)
-    md = _modes(track, f_max_hz)
+    md = _modes(track, np.inf)
     lam, weight, Lin, Rw, Vinv, how = _damped(model, md, method)
-    xr, g_res = _residual_flexibility(model, md)
     same = Rw is Lin      # refined: the input is the output, one array
     Lin = np.ascontiguousarray(Lin)
     Rw = Lin if same else np.ascontiguousarray(Rw)
     return _ComplexModes(lam=lam, weight=weight, Lin=Lin, Rw=Rw,
                          Vinv=(None if Vinv is None
                                else np.ascontiguousarray(Vinv)),
-                         g_res_x=xr - model.centre_sleeper_x,
-                         g_res=np.ascontiguousarray(g_res),
-                         spacing=track.sleeper.spacing,
-                         n_modes=md.shapes.shape[1], method=how,
-                         shapes=md.shapes)
+                         n_modes=lam.size, method=how, shapes=md.shapes)
 
 
 def _damped(model, md, method):
@@ -185,68 +198,69 @@ def _damped(model, md, method):
     return (*_dense(md.omega ** 2, phi.T @ (model.C @ phi), phi), "dense")
 
 
-def _residual_flexibility(model, md):
-    """Static flexibility of the modes not kept, at the contact point.
+def _element_tables(dofs, cm, dt, model):
+    """Flexibility tables of the elements the wheel crosses.
 
-    Over one bay from the centre sleeper (``32 x elements_per_bay + 1``
-    positions): the static FE solution under a unit force and a unit moment
-    there (one sparse LU, all positions at once) less the kept modes' own
-    static part ``sum_q phi_q phi_q^T / omega_q^2``.
+    For the element with DOFs ``d`` (4 of them), contracted with the shape
+    functions at the wheel (output DOF ``j``, input DOF ``l``):
 
-    Returns
-    -------
-    xr : numpy.ndarray, m
-        The positions.
-    g_res : numpy.ndarray, (3, n)
-        w/force (m/N), psi/force = w/moment (1/N), psi/moment (1/(N m)).
-    """
-    track, phi, om2 = model.track, md.shapes, md.omega ** 2
-    xc = model.centre_sleeper_x
-    xr = xc + np.linspace(0.0, track.sleeper.spacing,
-                          32 * track.elements_per_bay + 1)
-    dofs, nw, npsi = model.rail_shape(xr)
-    cols = np.arange(xr.size)[:, None]
-    res = []
-    for shp in (nw, npsi):
-        B = np.zeros((model.n_dof, xr.size))
-        for k in range(xr.size):
-            np.add.at(B[:, k], dofs[k], shp[k])
-        res.append(_static_lu(model).solve(B)[dofs, cols])   # (n, 4)
-    ph_w = np.einsum("kj,kjm->km", nw, phi[dofs])
-    ph_p = np.einsum("kj,kjm->km", npsi, phi[dofs])
-    g_res = np.array([
-        np.einsum("kj,kj->k", nw, res[0]) - (ph_w**2) @ (1.0 / om2),
-        np.einsum("kj,kj->k", npsi, res[0]) - (ph_w * ph_p) @ (1.0 / om2),
-        np.einsum("kj,kj->k", npsi, res[1]) - (ph_p**2) @ (1.0 / om2)])
-    return xr, g_res
+    - ``Gw[j, l] = sum_q weight_q Re(G1_q Rw[d_j, q] Lin[d_l, q]) + Gr[j, l]``
+      and ``Gv`` the same with the velocity output ``lam Rw``, plus
+      ``Gr / dt + Dr``: the rail displacement and rotation rate at the
+      wheel at the end of a step per unit force or moment applied there
+      during it (first-order hold, end-of-step weight
+      ``G1 = (e^{lam dt} - 1 - lam dt) / (lam^2 dt)``), the kept modes'
+      and the residual's;
+    - ``Gr``: the static flexibility of the modes not kept,
+      ``K^-1 - Re sum_q weight_q (-Rw_q Lin_q^T / lam_q)`` over the kept
+      modes (the static part of all of them is ``K^-1``);
+    - ``Dr = Re sum_q weight_q Rw_q Lin_q^T`` over the kept modes: the
+      rotation rate the dropped modes add at once per unit force, in
+      quasi-static motion each dropped mode's velocity output is
+      ``lam Rw z = -Rw Lin^T f``, and over all modes these sum to zero
+      (a force does not change a velocity instantly), so the dropped ones
+      give minus the kept ones' sum.
 
-
-def _element_tables(dofs, cm, dt):
-    """Instantaneous-flexibility tables of the elements the wheel crosses.
-
-    For the element with DOFs ``d`` (4 of them) and the end-of-step weight
-    ``G1 = (e^{lam dt} - 1 - lam dt) / (lam^2 dt)`` of each complex mode,
-    ``Gw[j, l] = sum_q weight_q Re(G1_q Rw[d_j, q] Lin[d_l, q])`` (and
-    ``Gv`` with the velocity output ``lam Rw``): contracted with the shape
-    functions they give the rail displacement / rotation velocity at the
-    wheel per unit force or moment applied there during the step.
+    With all modes kept ``Gr`` and ``Dr`` are round-off.  The kernel adds
+    the residual's rotation rate as the change of ``Gr`` over the step
+    less its change with the point it is read at (``d Npsi / dx``): the
+    rail surface's velocity is the rate at the material point under the
+    wheel (docs/model.md §9.2).
 
     Returns
     -------
     elem : numpy.ndarray of int, (n_steps,)
         Row of the tables for each step.
-    Gw, Gv : numpy.ndarray, (n_elements, 4, 4)
+    Gw, Gv, Gr : numpy.ndarray, (n_elements, 4, 4)
     """
     uniq, elem = np.unique(dofs, axis=0, return_inverse=True)
-    lam = cm.lam
+    lam, w = cm.lam, cm.weight
     g1 = (np.exp(lam * dt) - 1.0 - lam * dt) / (lam * lam * dt)
-    wg = cm.weight * g1
     ok = (uniq >= 0)[:, :, None]
     L = np.where(ok, cm.Lin[uniq], 0.0)          # (n_el, 4, k)
     Lt = L.transpose(0, 2, 1)                    # (n_el, k, 4)
     # batched products (BLAS), Rv = lam Rw: the velocity output
-    Rw = np.where(ok, cm.Rw[uniq], 0.0) * wg     # (n_el, 4, k)
-    Gw = np.matmul(Rw, Lt).real
-    Gv = np.matmul(Rw * lam, Lt).real
-    return (np.ascontiguousarray(elem.ravel()), np.ascontiguousarray(Gw),
-            np.ascontiguousarray(Gv))
+    Rw = np.where(ok, cm.Rw[uniq], 0.0)          # (n_el, 4, k)
+    Rg = Rw * (w * g1)
+    Gw = np.matmul(Rg, Lt).real
+    Gv = np.matmul(Rg * lam, Lt).real
+    Gr = _static_blocks(model, uniq) - np.matmul(Rw * (-w / lam), Lt).real
+    Dr = np.matmul(Rw * w, Lt).real
+    return (np.ascontiguousarray(elem.ravel()), np.ascontiguousarray(Gw + Gr),
+            np.ascontiguousarray(Gv + Gr / dt + Dr), np.ascontiguousarray(Gr))
+
+
+def _static_blocks(model, rows):
+    """``K^-1[d][:, d]`` for each row ``d`` of ``rows`` (n, 4): the static
+    flexibility among an element's DOFs (0 at a DOF that is not free).
+    One sparse LU solve for the distinct DOFs."""
+    free = rows >= 0
+    cols, where = np.unique(rows[free], return_inverse=True)
+    E = np.zeros((model.n_dof, cols.size))
+    E[cols, np.arange(cols.size)] = 1.0
+    X = _static_lu(model).solve(E)               # K^-1 at those columns
+    pos = np.zeros(rows.shape, dtype=int)
+    pos[free] = where
+    dd = np.where(free, rows, 0)
+    blocks = X[dd[:, :, None], pos[:, None, :]]  # (n, 4, 4)
+    return np.where(free[:, :, None] & free[:, None, :], blocks, 0.0)

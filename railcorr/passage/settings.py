@@ -24,6 +24,12 @@ from railcorr.params import (CONTACT, Contact, Track, Wheelset, kmh,
 #: The contact geometries of :attr:`Numerics.contact_geometry`.
 CONTACT_GEOMETRIES = ("linearised", "envelope")
 
+#: ``Numerics(f_max_hz=EVERY_MODE)``: the fast solver on every mode of the
+#: track, the basis of the case study's committed results (their parameter
+#: records say ``"f_max_hz": null``); the default basis (16 kHz) is within
+#: 0.03 dB per band of it (docs/model.md §9.2).
+EVERY_MODE = None
+
 
 @dataclass(frozen=True)
 class Numerics:
@@ -46,13 +52,18 @@ class Numerics:
         Distance run beyond the evaluated bays (covers the wear-centre
         offset and the averaging window).
     f_max_hz : float, Hz, or None
-        Highest undamped mode kept by the fast solver; ``None`` (default)
-        keeps every mode of the FE model, so that the fast solver integrates
-        exactly the system the reference solver does.  A truncated basis is
-        corrected by the residual static flexibility of the dropped modes
-        (displacement and rotation under the wheel); at 16 kHz it gives the
-        normal force within 0.1 % but the rail-surface velocity, hence the
-        creep force, less well (up to 0.7 dB in one band of a short record).
+        The fast solver's basis: the track's complex modes whose undamped
+        natural frequency is below it (default 16 kHz, about 600 of the
+        50-bay model's 1,048); the modes above are put back at the contact
+        point as their residual (static flexibility, instantaneous rotation
+        rate, and the rotation rate at the moving material point,
+        :func:`railcorr.passage.modes._element_tables`).  Against every
+        mode (``None``) the 16 kHz basis moves a passage's wear spectrum by
+        at most 0.03 dB per 1/3-octave band, 10-100 mm, at 130 km/h (0.02 at
+        60 and 200 km/h, 0.09 at 300 km/h; docs/model.md §9.2) and takes
+        0.15 instead of 0.21 s on the 20-bay bench passage.  ``None`` keeps
+        every mode, exactly the system the reference solver integrates:
+        the case study's committed results (:data:`EVERY_MODE`).
     enrich_elements : bool
         Add the in-element static flexibility under the wheel (removes the
         mesh-passing artefact at ``v / Le``; see

@@ -37,6 +37,7 @@ class _Setup:
     dofs: np.ndarray         # (n, 4) rail DOFs under the wheel
     nw: np.ndarray           # (n, 4) displacement shape functions
     npsi: np.ndarray         # (n, 4) rotation shape functions
+    dnpsi: np.ndarray        # (n, 4) their derivative along the rail
     g_el: np.ndarray         # (n,) in-element flexibility, m/N
     a_grid: np.ndarray       # semi-axes of the filter table, m
     r_tab: np.ndarray        # (n_prof, n, n_a) filtered roughness, per
@@ -134,7 +135,7 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
     # the load moves with the wheel, or stays put while the roughness moves
     # under it (a moving-irregularity model, for validation)
     x_load = x if fixed_load_x is None else np.full(x.size, fixed_load_x)
-    dofs, nw, npsi = model.rail_shape(x_load)
+    dofs, nw, npsi, dnpsi = model.rail_shape(x_load, derivative=True)
 
     # Hertz at the static load sets the range of the filter table
     co = hz.hertz_coefficients(1.0 / wheelset.wheel_radius,
@@ -187,6 +188,7 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
         x=x, x_load=x_load, speed=speed, dt=numerics.dt,
         dofs=np.ascontiguousarray(dofs),
         nw=np.ascontiguousarray(nw), npsi=np.ascontiguousarray(npsi),
+        dnpsi=np.ascontiguousarray(dnpsi),
         g_el=(element_flexibility(model, x_load) if numerics.enrich_elements
               else np.zeros(x.size)),
         a_grid=a_grid, r_tab=r_tab, r1_tab=r1_tab, r2_tab=r2_tab,

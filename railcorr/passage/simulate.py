@@ -201,13 +201,6 @@ def _simulate(track, wheelset, profiles, speed_kmh, solver, contact, wear,
     else:
         speed = kmh(float(checks.number("speed_kmh", speed_kmh, 0, 500,
                                         lo_open=True, unit="km/h")))
-    if (solver == "fast" and numerics.f_max_hz is not None
-            and not track.regular):
-        raise ValueError(
-            f"Numerics.f_max_hz = {numerics.f_max_hz!r} Hz: truncated modes "
-            "take their residual flexibility from one bay, which needs a "
-            "regular track; an irregular track (Track.sleeper_spacings) "
-            "needs f_max_hz = None (all modes)")
     t_start = time.perf_counter()
     if fixed_load_x_m is not None:
         fixed_load_x_m = trk.build(track).position_x(float(fixed_load_x_m))

@@ -210,7 +210,7 @@ class TrackModel:
         return x
 
     # -- interpolation ----------------------------------------------------
-    def rail_shape(self, x):
+    def rail_shape(self, x, derivative: bool = False):
         """DOFs and shape-function values of the rail at positions ``x``.
 
         The rail displacement and rotation at ``x`` are
@@ -236,6 +236,11 @@ class TrackModel:
         Npsi : numpy.ndarray, shape like ``dofs``, (1/m, -, 1/m, -)
             Shape functions of the section rotation ``psi``
             (the head surface moves by ``u_s = rail.head_height * psi``).
+        dNpsi : numpy.ndarray, shape like ``dofs``, (1/m^2, 1/m, 1/m^2, 1/m)
+            Only with ``derivative=True``: ``d Npsi / dx``, the change of the
+            rotation shape functions with the point they are read at (the
+            fast solver's residual flexibility needs it,
+            :func:`railcorr.passage.modes._element_tables`).
         """
         xa = np.asarray(x, dtype=float)
         scalar = xa.ndim == 0
@@ -247,12 +252,11 @@ class TrackModel:
             raise ValueError(
                 f"x = {bad!r} m is outside the model: allowed range "
                 f"[0, {L:g}] m")
-        dofs, nw, npsi, _ = _shape_at(
+        dofs, nw, npsi, _, dnpsi = _shape_at(
             np.clip(xa, 0.0, L), self.node_x, self.track.rail,
             self.rail_dofs_w, self.rail_dofs_psi)
-        if scalar:
-            return dofs[0], nw[0], npsi[0]
-        return dofs, nw, npsi
+        out = (dofs, nw, npsi, dnpsi) if derivative else (dofs, nw, npsi)
+        return tuple(a[0] for a in out) if scalar else out
 
     def load_vector(self, x: Position, force: float = 1.0) -> np.ndarray:
         """Consistent load vector of a vertical point force at ``x``.
@@ -373,7 +377,8 @@ class TrackModel:
 
 
 def _shape_at(x, node_x, rail, dofs_w, dofs_psi):
-    """Element, DOFs and shape functions at positions ``x`` of a mesh."""
+    """DOFs, shape functions, element and ``d Npsi / dx`` at positions ``x``
+    of a mesh."""
     n_el = len(node_x) - 1
     lengths = np.diff(node_x)
     tol = 1e-9 * lengths.min()
@@ -382,12 +387,12 @@ def _shape_at(x, node_x, rail, dofs_w, dofs_psi):
     e = np.clip(e, 0, n_el - 1)
     le = lengths[e]
     xi = np.clip((x - node_x[e]) / le, 0.0, 1.0)
-    nw, npsi, _, _ = shape_functions(xi, le, _shear_parameter(rail, le))
+    nw, npsi, _, dnpsi = shape_functions(xi, le, _shear_parameter(rail, le))
     dofs = np.stack([dofs_w[e], dofs_psi[e], dofs_w[e + 1], dofs_psi[e + 1]],
                     axis=1)
-    nw = np.where(dofs >= 0, nw, 0.0)
-    npsi = np.where(dofs >= 0, npsi, 0.0)
-    return dofs, nw, npsi, e
+    free = dofs >= 0
+    return (dofs, np.where(free, nw, 0.0), np.where(free, npsi, 0.0), e,
+            np.where(free, dnpsi, 0.0))
 
 
 def _geometry(track: Track, nb: int):
@@ -430,8 +435,8 @@ def _pad_pattern(track: Track, node_x, xs):
     """
     n_el = node_x.size - 1
     if track.pad_model == "point":
-        _, nw, _, e = _shape_at(np.array([xs]), node_x, track.rail,
-                                np.arange(n_el + 1), np.arange(n_el + 1))
+        _, nw, _, e, _ = _shape_at(np.array([xs]), node_x, track.rail,
+                                   np.arange(n_el + 1), np.arange(n_el + 1))
         nodes = np.array([e[0], e[0], e[0] + 1, e[0] + 1])
         kinds = np.array([0, 1, 0, 1])
         return nodes, kinds, np.outer(nw[0], nw[0]), nw[0]
