@@ -2,8 +2,9 @@
 
 Prints, for one 20-bay passage of the passenger wheelset at 130 km/h on the
 Silent Track model: the wall time of each solver (after a warm-up run that
-builds the cached track modes and compiles the kernel), their ratio, time
-steps per second and the peak memory of the process.  Speed is measured
+builds the cached track modes and compiles the kernel; the fast solver on
+its default basis and on every mode), their ratio, time steps per second
+and the peak memory of the process.  Speed is measured
 here, never in the tests.
 
 Options: ``--repeat N`` (fast solver runs, median reported),
@@ -50,6 +51,12 @@ def main(argv=None) -> int:
         times.append(res.diagnostics["total_s"])
         loops.append(res.diagnostics["loop_s"])
     fast = statistics.median(times)
+    every = passage.Numerics(f_max_hz=passage.EVERY_MODE)
+    passage.simulate(track, wheel, prof, solver="fast", numerics=every)
+    t_every = statistics.median(
+        passage.simulate(track, wheel, prof, solver="fast",
+                         numerics=every).diagnostics["total_s"]
+        for _ in range(max(1, args.repeat)))
     rows = [
         ("track model", f"{track.n_bays} bays, {track.elements_per_bay} "
                         f"elements/bay, {res.diagnostics['modes']} modes"),
@@ -61,6 +68,10 @@ def main(argv=None) -> int:
                                     " target <= 0.2 s)"),
         ("fast: steps per second", f"{steps / fast:,.0f} "
                                    f"({1e6 * fast / steps:.1f} us per step)"),
+        ("fast on every mode (f_max_hz=None)",
+         f"{t_every:.3f} s ({warm.diagnostics['modes']} of "
+         f"{passage.complex_modes(track, float('inf')).n_modes} modes kept "
+         "by default)"),
     ]
     if not args.no_reference:
         ref = passage.simulate(track, wheel, prof, solver="reference")

@@ -463,14 +463,17 @@ def sizes(quick: bool | None = None) -> dict:
         ``n_freqs`` (receptance plot, 20-3000 Hz), ``n_positions`` (wheel
         positions along a bay of the linear model), and of the time-domain
         check ``evaluated_bays``, ``max_realisations`` and ``f_max_hz``
-        (:attr:`railcorr.passage.Numerics.f_max_hz`: the track modes kept;
-        None, all of them, on an irregular track whatever this says).
+        (:attr:`railcorr.passage.Numerics.f_max_hz`: the track modes kept,
+        the default basis at full size).
     """
+    from railcorr import passage as psg
+
     quick = quick_mode() if quick is None else bool(quick)
     return (dict(n_freqs=150, n_positions=4, evaluated_bays=2,
                  max_realisations=1, f_max_hz=8000.0) if quick else
             dict(n_freqs=500, n_positions=8, evaluated_bays=6,
-                 max_realisations=7, f_max_hz=None))
+                 max_realisations=7,
+                 f_max_hz=psg.Numerics().f_max_hz))
 
 
 def _label(t: params.Traffic) -> str:
@@ -661,7 +664,7 @@ def check_growth(settings: Settings, *, quick: bool | None = None,
         if on_progress is not None:
             on_progress(done[0], total, message)
 
-    f_max = size["f_max_hz"] if tr.regular else None
+    f_max = size["f_max_hz"]
     numerics = psg.Numerics(evaluated_bays=bays, f_max_hz=f_max)
     if on_progress is not None:
         on_progress(0, total, "building the track's modes")

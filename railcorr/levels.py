@@ -97,8 +97,8 @@ def study_record(track, traffic, offsets_db, switches, n_realisations,
 
 def level_study(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
                 offsets_db=OFFSETS_DB, switches=None, n_realisations=7,
-                numerics=passage.Numerics(), seed=0, executor="process",
-                progress=False) -> pd.DataFrame:
+                numerics=passage.Numerics(f_max_hz=passage.EVERY_MODE), seed=0,
+                executor="process", progress=False) -> pd.DataFrame:
     """Growth of one year against the initial level, per switch.
 
     For every switch (:data:`SWITCHES`, :data:`SPREADINGS`) and offset,
@@ -239,7 +239,7 @@ def cached_level_study(name: str, directory=None, **kwargs):
     """
     kw = dict(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
               offsets_db=OFFSETS_DB, switches=None, n_realisations=7,
-              numerics=passage.Numerics(), seed=0)
+              numerics=passage.Numerics(f_max_hz=passage.EVERY_MODE), seed=0)
     kw.update(kwargs)
     record = study_record(kw["track"], kw["traffic"], kw["offsets_db"],
                           kw["switches"], kw["n_realisations"],

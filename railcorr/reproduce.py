@@ -92,7 +92,8 @@ def step_roughness(out: Path, quick: bool, rows: list, figures: bool = True):
 def _wear_spectra(quick: bool, out: Path):
     st = _settings(quick)
     cases = [(c.label, c.wheelset, c.speed_kmh) for c in passage.PAPER_CASES]
-    num = passage.Numerics(evaluated_bays=st["bays"])
+    num = passage.Numerics(evaluated_bays=st["bays"],
+                           f_max_hz=passage.EVERY_MODE)
     record = {"cases": [(c[0], cache.plain(c[1]), c[2]) for c in cases],
               "track": cache.plain(params.SILENT_TRACK),
               "numerics": cache.plain(num), "seeds": list(range(st["n_real"]))}
@@ -142,7 +143,8 @@ def step_passage(out: Path, quick: bool, rows: list, figures: bool = True):
 def step_growth(out: Path, quick: bool, rows: list, figures: bool = True):
     """Notebook 04: one year of passenger and of freight traffic."""
     st = _settings(quick)
-    num = passage.Numerics(evaluated_bays=st["bays"])
+    num = passage.Numerics(evaluated_bays=st["bays"],
+                           f_max_hz=passage.EVERY_MODE)
     kw = dict(n_realisations=st["n_real"], numerics=num,
               executor=st["executor"])
     directory = (out / "cache") if quick else None
@@ -246,7 +248,7 @@ def _level_study(out, quick, rows, directory, executor):
         kw = dict(offsets_db=(0.0, 10.0),
                   switches=["full model", "linearised wear"],
                   n_realisations=1, numerics=passage.Numerics(
-                      evaluated_bays=4))
+                      evaluated_bays=4, f_max_hz=passage.EVERY_MODE))
     study, _, _ = levels.cached_level_study(
         "04_levels_growth" + ("_quick" if quick else ""),
         directory=directory, executor=executor, **kw)
@@ -271,7 +273,8 @@ def step_remedies(out: Path, quick: bool, rows: list, figures: bool = True):
 
     directory = (out / "cache") if quick else None
     track = sweep.QUICK_TRACK if quick else params.SILENT_TRACK
-    numerics = passage.Numerics(evaluated_bays=4 if quick else 20)
+    numerics = passage.Numerics(evaluated_bays=4 if quick else 20,
+                                f_max_hz=passage.EVERY_MODE)
     cat = remedies.catalogue(track, params.PASSENGER_TRAFFIC, quick=quick)
     tables = {}
     for name in remedies.REMEDIES:

@@ -50,14 +50,18 @@ FIELD_FIRST_YEAR, FIELD_LAST_YEAR = 18, 22
 def run_kwargs(quick: bool = False) -> dict:
     """The common arguments of the site runs: fidelity, years, adaptive.
 
-    Full fidelity is ``Numerics``' default, 7 realisations x 20 bays, over
-    the site's 22 years reported every year; quick mode is 2 x 6 bays over
-    a quarter of a year, the same code.
+    Full fidelity is ``Numerics``' default on every mode
+    (:data:`railcorr.passage.EVERY_MODE`, the basis of the committed
+    caches), 7 realisations x 20 bays, over the site's 22 years reported
+    every year; quick mode is 2 x 6 bays over a quarter of a year, the same
+    code.
     """
     if quick:
         return dict(n_realisations=2, numerics=passage.Numerics(
-            evaluated_bays=6), n_steps=1, years=0.25, adaptive=True, seed=0)
-    return dict(n_realisations=7, numerics=passage.Numerics(),
+            evaluated_bays=6, f_max_hz=passage.EVERY_MODE), n_steps=1,
+            years=0.25, adaptive=True, seed=0)
+    return dict(n_realisations=7,
+                numerics=passage.Numerics(f_max_hz=passage.EVERY_MODE),
                 n_steps=SITE_YEARS, years=float(SITE_YEARS), adaptive=True,
                 seed=0)
 
@@ -66,7 +70,8 @@ def run_kwargs(quick: bool = False) -> dict:
 #: years reported every year): the comparison is of the schemes' trend
 #: over the years, and the re-synthesis runs long before it leaves validity.
 SCHEME_KWARGS = dict(n_realisations=2, numerics=passage.Numerics(
-    evaluated_bays=6), n_steps=6, years=6.0, adaptive=True, seed=0)
+    evaluated_bays=6, f_max_hz=passage.EVERY_MODE), n_steps=6, years=6.0,
+    adaptive=True, seed=0)
 
 #: name -> the arguments of :func:`railcorr.growth.grow` (traffic
 #: :data:`SITE_TRAFFIC` unless the entry names its ``traffic``); quick
@@ -83,10 +88,11 @@ RUNS = {
     # the site's years with the exact contact geometry of a rolling wheel
     # (docs/model.md §9, "Contact geometry at high roughness")
     "04_bridging_site_22yr": {**run_kwargs(), "numerics": passage.Numerics(
-        contact_geometry="envelope")},
+        contact_geometry="envelope", f_max_hz=passage.EVERY_MODE)},
     # the same at the schemes' reduced fidelity, beside 04_schemes_profiles
     "04_bridging_site_2x6": {**SCHEME_KWARGS, "numerics": passage.Numerics(
-        evaluated_bays=6, contact_geometry="envelope")},
+        evaluated_bays=6, contact_geometry="envelope",
+        f_max_hz=passage.EVERY_MODE)},
 }
 
 

@@ -35,7 +35,7 @@ def test_committed_year_runs_are_todays_records(monkeypatch):
     """reproduce's full-mode year runs reuse the committed caches: the
     records today's code builds hash to the committed ones."""
     monkeypatch.setattr(growth, "run_jobs", _refuse)
-    num = passage.Numerics(evaluated_bays=20)
+    num = passage.Numerics(evaluated_bays=20, f_max_hz=passage.EVERY_MODE)
     for name, traffic in (("year_passenger", params.PASSENGER_TRAFFIC),
                           ("year_freight", params.FREIGHT_TRAFFIC)):
         _, _, meta, reused = growth.cached_grow(

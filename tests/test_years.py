@@ -127,7 +127,8 @@ def test_new_arguments_at_their_defaults_leave_the_records_unchanged():
     meta = json.loads((growth.RESULTS_DIR / "year_passenger.json").read_text())
     args = (params.SILENT_TRACK, [params.PASSENGER_TRAFFIC],
             rough.initial_spectrum(), 7, 1, 1.0, 0,
-            passage.Numerics(evaluated_bays=20), params.CONTACT, params.WEAR,
+            passage.Numerics(evaluated_bays=20, f_max_hz=passage.EVERY_MODE),
+            params.CONTACT, params.WEAR,
             rough.DEFAULT_N_PER_BAND)
     rec = growth.parameter_record(*args)
     assert growth.parameter_hash(rec) == meta["hash"]

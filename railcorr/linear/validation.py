@@ -280,7 +280,8 @@ COMPARISON_NAME = "06_linear_vs_time_domain"
 #: Settings of the full-fidelity comparison: the 50-bay model, 20 evaluated
 #: bays (the paper's), 4 profiles of the initial spectrum 40 dB down.
 FULL_COMPARISON = dict(seeds=(0, 1, 2, 3), level_offset_db=-40.0,
-                       numerics=psg.Numerics(evaluated_bays=20))
+                       numerics=psg.Numerics(evaluated_bays=20,
+                                             f_max_hz=psg.EVERY_MODE))
 
 
 def compare_time_domain(track: Track, cases=PAPER_CASES, *,

@@ -161,7 +161,7 @@ class Numerics:
     run_in_bays: float = 6.0
     taper_bays: float = 2.0
     run_out: float = 0.03
-    f_max_hz: float | None = None
+    f_max_hz: float | None = 16000.0
     enrich_elements: bool = True
     rail_surface_velocity: bool = True
     wear_offset: object = "carter"
