@@ -146,6 +146,7 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     Returns
     -------
     out : numpy.ndarray, (n_profiles, 12, n_steps + 1)
+        A view: the kernel writes each step's 12 outputs side by side.
     counts : numpy.ndarray of int, (n_profiles, 4)
         Lost contact, floored curvature, patch outside the filter table,
         unconverged contact solve (steps).
@@ -154,8 +155,8 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics):
     cm, path, modes, start = _kernel_inputs(S, track, numerics)
     roughness = S.patch_roughness()
     n_prof = roughness.r.shape[0]
-    out = np.zeros((n_prof, 12, S.x.size))
+    out = np.zeros((n_prof, S.x.size, 12))
     counts = np.zeros((n_prof, 4), dtype=np.int64)
     _fast_loop(path, modes, roughness, S.hertz_tables(), S.wheel(), start,
                out, counts)
-    return out, counts, {"modes": cm.n_modes}
+    return out.transpose(0, 2, 1), counts, {"modes": cm.n_modes}

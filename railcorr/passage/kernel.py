@@ -174,26 +174,29 @@ _she_dn = hz.creep_force_kernel_dn
 
 
 @_njit
-def _normal_law(d, k_h, lin_load, tension):
-    """Normal force and its derivative at the approach ``d``.
+def _normal_law(d, k_h, k23, lin_load, tension):
+    """Normal force, its derivative and ``|N|^(2/3)`` at the approach ``d``.
 
-    Hertz (``lin_load`` = 0): ``N = k_h d^(3/2)``; linearised Hertz
-    (``lin_load`` = P > 0): the tangent at the static approach
-    ``d_s = (P/k_h)^(2/3)``, ``N = P + 1.5 k_h^(2/3) P^(1/3) (d - d_s)``.
+    Hertz (``lin_load`` = 0): ``N = k_h d^(3/2)``, so that
+    ``|N|^(2/3) = k23 |d|`` with ``k23 = k_h^(2/3)`` (no power per call);
+    linearised Hertz (``lin_load`` = P > 0): the tangent at the static
+    approach ``d_s = (P/k_h)^(2/3)``, ``N = P + 1.5 k23 P^(1/3) (d - d_s)``.
     Without ``tension`` N is floored at 0 (loss of contact); with it the
     law continues below zero (Hertz: ``k_h sign(d) |d|^(3/2)``).
     """
     if lin_load > 0.0:
-        k_lin = 1.5 * k_h ** (2.0 / 3.0) * lin_load ** (1.0 / 3.0)
+        k_lin = 1.5 * k23 * lin_load ** (1.0 / 3.0)
         n = lin_load + k_lin * (d - (lin_load / k_h) ** (2.0 / 3.0))
         if n < 0.0 and tension == 0.0:
-            return 0.0, 0.0
-        return n, k_lin
+            return 0.0, 0.0, 0.0
+        return n, k_lin, abs(n) ** (2.0 / 3.0)
     if tension != 0.0 and d < 0.0:
         dm = -d
-        return -k_h * dm * math.sqrt(dm), 1.5 * k_h * math.sqrt(dm)
+        sq = math.sqrt(dm)
+        return -k_h * dm * sq, 1.5 * k_h * sq, k23 * dm
     dp = max(d, 0.0)
-    return k_h * dp * math.sqrt(dp), 1.5 * k_h * math.sqrt(dp)
+    sq = math.sqrt(dp)
+    return k_h * dp * sq, 1.5 * k_h * sq, k23 * dp
 
 
 @_njit
@@ -208,15 +211,16 @@ def _approach(n, k_h, lin_load, tension):
 
 
 @_njit
-def _creep(g, n, kc_unit, mu):
-    """Creep force, dF/dgamma and dF/dN at the normal force ``n``.
+def _creep(g, n, n23, kc_unit, mu):
+    """Creep force, dF/dgamma and dF/dN at the normal force ``n``
+    (``n23 = |n|^(2/3)``, from :func:`_normal_law`).
 
     Below zero (a contact carrying tension) the law is continued as an odd
     function of ``n``: ``F(-n) = -F(n)``.
     """
     s = 1.0 if n >= 0.0 else -1.0
     na = abs(n)
-    kc = kc_unit * na ** (2.0 / 3.0) if na > 0.0 else 0.0
+    kc = kc_unit * n23 if na > 0.0 else 0.0
     fs, fg = _she(g, kc, mu * na)
     return s * fs, s * fg, _she_dn(g, kc, mu * na, na)
 
@@ -238,15 +242,16 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
     Newton from the previous step's state, with backtracking; returns
     ``(N, F, converged)``.
     """
+    k23 = k_h ** (2.0 / 3.0)
     d = _approach(n_guess, k_h, lin_load, tension)
     f = f_guess
     # fixed residual scales: approach and the friction limit of the last step
     scale_d = max(abs(d0), abs(d), 1e-9)
-    n_d0, _ = _normal_law(d0, k_h, lin_load, tension)
+    n_d0, _, _ = _normal_law(d0, k_h, k23, lin_load, tension)
     scale_f = max(mu * abs(n_guess), abs(f_guess), mu * abs(n_d0), 1.0)
-    n, dn = _normal_law(d, k_h, lin_load, tension)
+    n, dn, n23 = _normal_law(d, k_h, k23, lin_load, tension)
     g = gam0 + c_gn * n - c_g * f
-    fs, fg, fn = _creep(g, n, kc_unit, mu)
+    fs, fg, fn = _creep(g, n, n23, kc_unit, mu)
     for it in range(60):
         r1 = d - d0 + c_n * n + c_nf * f
         r2 = f - fs
@@ -268,9 +273,9 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
         for _ in range(30):
             d_new = d - t * sd
             f_new = f - t * sf
-            n, dn = _normal_law(d_new, k_h, lin_load, tension)
+            n, dn, n23 = _normal_law(d_new, k_h, k23, lin_load, tension)
             g = gam0 + c_gn * n - c_g * f_new
-            fs, fg, fn = _creep(g, n, kc_unit, mu)
+            fs, fg, fn = _creep(g, n, n23, kc_unit, mu)
             e2 = (abs(d_new - d0 + c_n * n + c_nf * f_new) / scale_d
                   + abs(f_new - fs) / scale_f)
             if e2 < err or t < 1e-6:
@@ -278,7 +283,7 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
             t *= 0.5
         d = d_new
         f = f_new
-    n, _ = _normal_law(d, k_h, lin_load, tension)
+    n, _, _ = _normal_law(d, k_h, k23, lin_load, tension)
     if n == 0.0 or (n < 0.0 and tension == 0.0):
         return 0.0, 0.0, True
     return n, f, False
@@ -341,7 +346,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     ``wheel`` (:class:`_Wheel`) starting from ``start`` (:class:`_Start`),
     once over each profile's roughness of ``roughness``
     (:class:`_PatchRoughness`, ``r[j]`` for profile ``j``).  The outputs of
-    every step go in ``out[j]`` (12 rows), the counts of lost contact,
+    step ``i`` go in ``out[j, i]`` (12 values), the counts of lost contact,
     floored curvature, patches outside the filter table and unconverged
     solves in ``counts[j]``.
 
@@ -371,6 +376,8 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     omega = np.full(n_prof, speed * (1.0 + gamma0) / radius)
     n_c = np.full(n_prof, n0)
     f_c = np.full(n_prof, f0)
+    n_c2 = np.full(n_prof, n0)               # the forces a step earlier
+    f_c2 = np.full(n_prof, f0)
     a_prev = np.empty(n_prof)
     rw_z = np.zeros(n_prof)                  # modal outputs at the wheel
     rv_z = np.zeros(n_prof)
@@ -426,12 +433,17 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
             rail = _RailAtWheel(
                 w_star=rw_z[j], c_ww=c_ww, c_wf=-head * g_wf,
                 p_star=rv_z[j] - psi_res[j] / dt, c_pw=c_pw, c_pf=c_pf)
+            # the Newton solve starts from the forces extrapolated linearly
+            # from the last two steps
             nj, fj, zw[j], vw[j], omega[j], gam, w_rj, psid, ok = _wheel_step(
                 dt, speed, zw[j], vw[j], omega[j], n_c[j], f_c[j],
-                rail.w_star, rail.c_ww, rail.c_wf, rail.p_star, rail.c_pw,
-                rail.c_pf, r, ch, alpha, beta, c11, wheel.shear_modulus,
+                2.0 * n_c[j] - n_c2[j], 2.0 * f_c[j] - f_c2[j], rail.w_star,
+                rail.c_ww, rail.c_wf, rail.p_star, rail.c_pw, rail.c_pf, r,
+                ch, alpha, beta, c11, wheel.shear_modulus,
                 wheel.mu, wheel.p0, wheel.torque, wheel.mass, wheel.inertia,
                 radius, head, hertz.lin_load, hertz.tension)
+            n_c2[j] = n_c[j]
+            f_c2[j] = f_c[j]
             n_c[j] = nj
             f_c[j] = fj
             psi_res[j] = r_pw * nj - head * r_pp * fj
@@ -604,40 +616,45 @@ def _free_row(dofs, shape, i, scale):
 def _end_of_step(out, i, n_c, f_c, gam, alpha, beta, zw, w_r, us, r, r1, r2,
                  kx):
     """Store step ``i`` and return the patch semi-axis for the next step."""
-    n_pos = abs(n_c)  # n_c < 0 only where the contact may carry tension
-    a = alpha * n_pos ** (1.0 / 3.0)
-    _store(out, i, n_c, f_c, gam, a, beta * n_pos ** (1.0 / 3.0), zw, w_r,
-           us, r, r1, r2, kx)
+    n13 = abs(n_c) ** (1.0 / 3.0)  # n_c < 0 only where tension is allowed
+    a = alpha * n13
+    _store(out, i, n_c, f_c, gam, a, beta * n13, zw, w_r, us, r, r1, r2, kx)
     return a
 
 
 @_njit
 def _store(out, i, n_c, f_c, gam, a, b, zw, w_r, us, r, r1, r2, kx):
-    out[0, i] = n_c
-    out[1, i] = f_c
-    out[2, i] = gam
-    out[3, i] = a
-    out[4, i] = b
-    out[5, i] = zw
-    out[6, i] = w_r
-    out[7, i] = us
-    out[8, i] = r
-    out[9, i] = r1
-    out[10, i] = r2
-    out[11, i] = kx
+    """Step ``i``'s outputs in ``out[i]``: a step's 12 values are adjacent
+    (one write stream per rail; 12 rows of a (12, n) array, one stream
+    each, made seven rails' stores cost a third of their contact work)."""
+    o = out[i]
+    o[0] = n_c
+    o[1] = f_c
+    o[2] = gam
+    o[3] = a
+    o[4] = b
+    o[5] = zw
+    o[6] = w_r
+    o[7] = us
+    o[8] = r
+    o[9] = r1
+    o[10] = r2
+    o[11] = kx
 
 
 @_njit
-def _wheel_step(dt, speed, zw, vw, omega, n_prev, f_prev, w_star, c_ww,
-                c_wf, p_star, c_pw, c_pf, r, ch, alpha, beta, c11, shear_mod,
-                mu, p0, torque, mass, inertia, radius, head, lin_load,
-                tension):
+def _wheel_step(dt, speed, zw, vw, omega, n_prev, f_prev, n_guess, f_guess,
+                w_star, c_ww, c_wf, p_star, c_pw, c_pf, r, ch, alpha, beta,
+                c11, shear_mod, mu, p0, torque, mass, inertia, radius, head,
+                lin_load, tension):
     """Advance the wheel and solve the contact at the end of one step.
 
     Rail at the end of the step: ``w = w_star + c_ww N + c_wf F`` and
     ``psi_dot = p_star + c_pw N + c_pf F``; ``lin_load`` and ``tension``
-    select the normal law (:func:`_normal_law`).  Wheel: exact first-order-hold
-    update of a free mass and a free rotor.
+    select the normal law (:func:`_normal_law`); ``n_guess``, ``f_guess``
+    start the contact's Newton solve (the last step's forces, or their
+    extrapolation).  Wheel: exact first-order-hold update of a free mass
+    and a free rotor.
     """
     f_prev_v = p0 - n_prev
     z_star = zw + dt * vw + dt * dt / mass * (f_prev_v / 3.0 + p0 / 6.0)
@@ -652,7 +669,7 @@ def _wheel_step(dt, speed, zw, vw, omega, n_prev, f_prev, w_star, c_ww,
     c_gn = head * c_pw / speed
     kc_unit = shear_mod * alpha * beta * c11
     n_c, f_c, ok = _solve_contact(d0, cz + c_ww, c_wf, gam0, c_g, c_gn, ch,
-                                  kc_unit, mu, n_prev, f_prev, lin_load,
+                                  kc_unit, mu, n_guess, f_guess, lin_load,
                                   tension)
     zw_new = z_star - cz * n_c
     vw_new = vw + dt / (2.0 * mass) * (2.0 * p0 - n_prev - n_c)

@@ -28,7 +28,7 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
     keff = (K + (2.0 / dt) * C + (4.0 / dt**2) * M).tocsc()
     lu = spla.splu(keff)
     n_dof = model.n_dof
-    out = np.zeros((12, S.x.size))
+    out = np.zeros((S.x.size, 12))         # a step's outputs side by side
 
     # quasi-static start (as the fast solver), consistent acceleration
     u, v, vw0 = _quasi_static_start(S, model)
@@ -67,8 +67,9 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
         floored += res[8]
         outside += res[9]
         n_c, f_c, zw, vw, omega, gam, w_r, psid, ok = _wheel_step(
-            dt, S.speed, zw, vw, omega, n_c, f_c, w_star, c_ww + S.g_el[i],
-            -S.head * c_wm, p_star, c_pw, -S.head * c_pm, r, ch, alpha, beta,
+            dt, S.speed, zw, vw, omega, n_c, f_c, n_c, f_c, w_star,
+            c_ww + S.g_el[i], -S.head * c_wm, p_star, c_pw, -S.head * c_pm,
+            r, ch, alpha, beta,
             c11, S.shear_modulus, S.mu, S.p0, S.torque, S.mass, S.inertia,
             S.radius, S.head, hertz.lin_load, hertz.tension)
         u_new = us + un * n_c - S.head * um * f_c
@@ -79,5 +80,5 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
                               S.head * psid, r, r1, r2, kx)
         lost += n_c <= 0
         unconverged += not ok
-    return (out[None], np.array([[lost, floored, outside, unconverged]]),
+    return (out.T[None], np.array([[lost, floored, outside, unconverged]]),
             {"dofs": n_dof})
