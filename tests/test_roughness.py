@@ -4,6 +4,7 @@ Physics checks of railcorr.roughness against the paper's Eqs. (1)-(5) and
 closed-form results (Parseval, a pure sine, the Hertz patch transfer).
 """
 
+import dataclasses
 import math
 import os
 
@@ -327,6 +328,14 @@ def test_profile_validation():
     bad[5] += 0.3 * DX
     with pytest.raises(ValueError, match="not uniformly spaced"):
         Profile(bad, np.zeros(10))
+    # a profile on another's grid shares it (checked once); a copy of the
+    # grid, or a grid changed since, is checked again
+    q = dataclasses.replace(p, r=np.ones(10))
+    assert q.x is p.x and not q.x.flags.writeable
+    assert Profile(p.x.copy(), np.zeros(10)).x is not p.x
+    with pytest.raises(ValueError, match="not uniformly spaced"):
+        Profile(np.where(np.arange(10) == 5, p.x + 0.3 * DX, p.x),
+                np.zeros(10))
 
 
 # --- contact filter --------------------------------------------------------

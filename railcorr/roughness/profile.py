@@ -12,6 +12,7 @@ Paper, section 5 (the roughness profile r(x)); docs/model.md section 9.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +21,11 @@ import numpy as np
 #: Allowed deviation of a profile's x from a uniform grid, as a fraction of
 #: the spacing dx.
 GRID_TOLERANCE = 1e-3
+
+#: The grids of existing profiles (read-only, checked), by id: a profile
+#: made on another profile's ``x`` (``dataclasses.replace(p, r=...)``, a
+#: growth step's worn profiles) shares it without a copy or a new check.
+_CHECKED_GRIDS = weakref.WeakValueDictionary()
 
 
 def _grid_problem(x: np.ndarray) -> tuple[int, str] | None:
@@ -78,7 +84,11 @@ class Profile:
 
     def __post_init__(self) -> None:
         arrays = {}
+        shared = _CHECKED_GRIDS.get(id(self.x)) is self.x
         for name in ("x", "r"):
+            if name == "x" and shared:
+                arrays["x"] = self.x
+                continue
             try:
                 a = np.array(getattr(self, name), dtype=float)
             except (TypeError, ValueError) as exc:
@@ -100,9 +110,11 @@ class Profile:
         if x.size < 2:
             raise ValueError(f"a Profile needs at least 2 points, got "
                              f"{x.size}")
-        problem = _grid_problem(x)
-        if problem is not None:
-            raise ValueError(f"Profile.{problem[1]}")
+        if not shared:
+            problem = _grid_problem(x)
+            if problem is not None:
+                raise ValueError(f"Profile.{problem[1]}")
+            _CHECKED_GRIDS[id(x)] = x
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "r", r)
 
