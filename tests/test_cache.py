@@ -33,8 +33,9 @@ def _refuse(*args, **kwargs):
 
 def test_committed_year_runs_are_todays_records(monkeypatch):
     """reproduce's full-mode year runs reuse the committed caches: the
-    records today's code builds hash to the committed ones."""
-    monkeypatch.setattr(growth, "run_jobs", _refuse)
+    records today's code builds hash to the committed ones (and a failure
+    writes nothing there: the computation itself is refused)."""
+    monkeypatch.setattr(growth, "grow", _refuse)
     num = passage.Numerics(evaluated_bays=20, f_max_hz=passage.EVERY_MODE)
     for name, traffic in (("year_passenger", params.PASSENGER_TRAFFIC),
                           ("year_freight", params.FREIGHT_TRAFFIC)):
