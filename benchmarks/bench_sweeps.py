@@ -17,6 +17,10 @@ scratch folder, uncached, with the same parameter records as the committed
 ``--commit`` then replaces the committed caches by the regenerated ones
 where their records hash the same (so that nothing else changes) and every
 ``growth_db`` is inside its spread; otherwise nothing is written.
+The committed sweeps are on every mode of the track
+(:data:`railcorr.passage.EVERY_MODE`); ``--default-basis`` runs them on the
+fast solver's default basis instead (16 kHz; records differ, so no
+``--commit``) to show how far that moves them.
 It takes minutes: run it once, on a quiet machine.
 """
 
@@ -46,6 +50,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--commit", action="store_true",
                     help="replace the committed 05_* caches when they pass")
+    ap.add_argument("--default-basis", action="store_true",
+                    help="the default 16 kHz basis instead of every mode")
     ap.add_argument("--only", nargs="*", default=None,
                     help="run only these remedies (names of REMEDIES)")
     args = ap.parse_args(argv)
@@ -53,6 +59,11 @@ def main(argv=None) -> int:
     cat = remedies.catalogue(params.SILENT_TRACK, params.PASSENGER_TRAFFIC)
     names = list(remedies.REMEDIES if args.only is None else args.only)
     numerics = passage.Numerics(evaluated_bays=20)
+    if not args.default_basis:      # the committed caches' basis
+        numerics = passage.Numerics(evaluated_bays=20,
+                                    f_max_hz=passage.EVERY_MODE)
+    elif args.commit:
+        ap.error("--commit needs the committed caches' basis (every mode)")
     scratch = Path(tempfile.mkdtemp(prefix="railcorr-sweeps-"))
     print(f"load average at start: {os.getloadavg()[0]:.1f} "
           f"({os.cpu_count()} cores); scratch folder {scratch}")
