@@ -2,6 +2,7 @@
 their contents (tampered, reordered, truncated or half-written pairs are
 recomputed or refused, never reused)."""
 
+import functools
 import io
 import json
 
@@ -35,7 +36,8 @@ def test_committed_year_runs_are_todays_records(monkeypatch):
     """reproduce's full-mode year runs reuse the committed caches: the
     records today's code builds hash to the committed ones (and a failure
     writes nothing there: the computation itself is refused)."""
-    monkeypatch.setattr(growth, "grow", _refuse)
+    # (with grow's signature: the record is made from it)
+    monkeypatch.setattr(growth, "grow", functools.wraps(growth.grow)(_refuse))
     num = passage.Numerics(evaluated_bays=20, f_max_hz=passage.EVERY_MODE)
     for name, traffic in (("year_passenger", params.PASSENGER_TRAFFIC),
                           ("year_freight", params.FREIGHT_TRAFFIC)):
