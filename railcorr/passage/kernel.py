@@ -381,6 +381,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     a_prev = np.empty(n_prof)
     rw_z = np.zeros(n_prof)                  # modal outputs at the wheel
     rv_z = np.zeros(n_prof)
+    scratch = np.empty((8, _BLOCK))          # a block's shared rows
     counts[:, :] = 0
 
     # ---- start: the static load and creep at x[0], the same on every rail
@@ -397,7 +398,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
                beta * n0 ** (1 / 3), zw[j], w_r, 0.0, r, r1, r2, kx)
     if n_steps > 1:   # outputs of the predicted state at step 1
         _advance(-1, 1, dofs, nw, npsi, head, modes, n_c, f_c, wz_re,
-                 wz_im, rw_z, rv_z)
+                 wz_im, rw_z, rv_z, scratch)
     for i in range(1, n_steps):
         # instantaneous flexibilities of the element (the kept modes' and
         # the residual's), contracted with the shape functions, and the
@@ -453,7 +454,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
             counts[j, 3] += not ok
         if i + 1 < n_steps:
             _advance(i, i + 1, dofs, nw, npsi, head, modes, n_c, f_c, wz_re,
-                     wz_im, rw_z, rv_z)
+                     wz_im, rw_z, rv_z, scratch)
 
 
 @_njit
@@ -482,7 +483,7 @@ def _residual(i, elem, Gr, nw, npsi, dnpsi):
 
 @_njit
 def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
-             rw_z, rv_z):
+             rw_z, rv_z, scratch):
     """One pass over the modes: end of step ``i``, outputs at ``i_next``.
 
     With the forces ``n_c``, ``f_c`` of step ``i`` (``i < 0``: none yet)
@@ -503,14 +504,8 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
     n_prof = wz_re.shape[0]
     k = e_re.shape[0]
     b = _BLOCK
-    an_re = np.empty(b)
-    an_im = np.empty(b)
-    af_re = np.empty(b)
-    af_im = np.empty(b)
-    cw_re = np.empty(b)
-    cw_im = np.empty(b)
-    cv_re = np.empty(b)
-    cv_im = np.empty(b)
+    an_re, an_im, af_re, af_im = scratch[0], scratch[1], scratch[2], scratch[3]
+    cw_re, cw_im, cv_re, cv_im = scratch[4], scratch[5], scratch[6], scratch[7]
     # the shape functions (0 at a DOF that is not free)
     d0 = d1 = d2 = d3 = 0
     un0 = un1 = un2 = un3 = 0.0
