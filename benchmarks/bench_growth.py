@@ -2,8 +2,9 @@
 
 Prints the wall time of one year of passenger traffic (7 realisations, 20
 evaluated bays, one step: the seven passages in one compiled loop,
-:func:`railcorr.passage.simulate_many`) run serially (best of 3), as a
-multiple of one passage (target: at most 3), split into the kernel (the
+:func:`railcorr.passage.simulate_many`) run serially, as a multiple of one
+passage (target: at most 3; the passage and the year are run in turn, five
+times, and the best of each is taken), split into the kernel (the
 passages' time loop: ``diagnostics["loop_s"]``, the fast solver's
 :func:`railcorr.passage.fast._run_fast` with its start state and element
 tables), the per-profile set-up and wear (the rest of the passages' own
@@ -47,7 +48,7 @@ def _split(g):
             sum(d.get("loop_s", 0.0) for d in diags))
 
 
-def one_year(repeat=3):
+def one_year(repeat=5):
     from railcorr import roughness as rough
 
     track = params.SILENT_TRACK
@@ -59,20 +60,22 @@ def one_year(repeat=3):
     wheel = params.PASSENGER_TRAFFIC.wheelset
     speed = params.PASSENGER_TRAFFIC.speed_kmh
     passage.simulate(track, wheel, prof, speed_kmh=speed)   # compile
-    runs = [passage.simulate(track, wheel, prof, speed_kmh=speed).diagnostics
-            for _ in range(repeat)]
-    d1 = min(runs, key=lambda d: d["total_s"])
-    one = d1["total_s"]
     kw = dict(n_realisations=7, numerics=passage.Numerics(), progress=False)
     growth.grow(track, params.PASSENGER_TRAFFIC, executor="serial", **kw)
-    best = None
+    # the passage and the year in turn, so that a slow spell of the shared
+    # machine does not fall on one of the two only; the best of each
+    runs, best = [], None
     for _ in range(repeat):
+        runs.append(passage.simulate(track, wheel, prof,
+                                     speed_kmh=speed).diagnostics)
         t0 = time.perf_counter()
         g = growth.grow(track, params.PASSENGER_TRAFFIC, executor="serial",
                         **kw)
         wall = time.perf_counter() - t0
         if best is None or wall < best[0]:
             best = (wall, *_split(g))
+    d1 = min(runs, key=lambda d: d["total_s"])
+    one = d1["total_s"]
     t_serial, own, loop = best
     load = os.getloadavg()
     t0 = time.perf_counter()
