@@ -143,11 +143,18 @@ def complex_modes(track: Track, f_max_hz: float,
     shipped = _SHIPPED.get((track, f_max_hz, method))
     if shipped is not None:
         return shipped
-    every = _complex_modes(track, method)
-    return every if f_max_hz == np.inf else _below(every, f_max_hz)
+    if f_max_hz == np.inf:
+        return _complex_modes(track, method)
+    return _truncated(track, method, f_max_hz)
 
 
 @functools.lru_cache(maxsize=8)
+def _truncated(track, method, f_max_hz):
+    """:func:`complex_modes` below ``f_max_hz``, cached by its key (the
+    cache does not keep the full set alive)."""
+    return _below(_complex_modes(track, method), f_max_hz)
+
+
 def _below(every: _ComplexModes, f_max_hz: float) -> _ComplexModes:
     """The modes of ``every`` whose ``|lam|`` is below ``2 pi f_max_hz``."""
     keep = np.abs(every.lam) < 2.0 * np.pi * f_max_hz
