@@ -45,7 +45,12 @@ def _csv(table: pd.DataFrame, path: Path):
 
 
 def _settings(quick: bool):
-    return dict(n_real=2 if quick else 7, bays=6 if quick else 20,
+    """Fidelity of the passage and growth steps: realisations, numerics
+    (6 or 20 evaluated bays, on every mode: the committed caches' basis)
+    and executor."""
+    return dict(n_real=2 if quick else 7,
+                numerics=passage.Numerics(evaluated_bays=6 if quick else 20,
+                                          f_max_hz=passage.EVERY_MODE),
                 executor="serial" if quick else "process")
 
 
@@ -92,8 +97,7 @@ def step_roughness(out: Path, quick: bool, rows: list, figures: bool = True):
 def _wear_spectra(quick: bool, out: Path):
     st = _settings(quick)
     cases = [(c.label, c.wheelset, c.speed_kmh) for c in passage.PAPER_CASES]
-    num = passage.Numerics(evaluated_bays=st["bays"],
-                           f_max_hz=passage.EVERY_MODE)
+    num = st["numerics"]
     record = {"cases": [(c[0], cache.plain(c[1]), c[2]) for c in cases],
               "track": cache.plain(params.SILENT_TRACK),
               "numerics": cache.plain(num), "seeds": list(range(st["n_real"]))}
@@ -143,9 +147,7 @@ def step_passage(out: Path, quick: bool, rows: list, figures: bool = True):
 def step_growth(out: Path, quick: bool, rows: list, figures: bool = True):
     """Notebook 04: one year of passenger and of freight traffic."""
     st = _settings(quick)
-    num = passage.Numerics(evaluated_bays=st["bays"],
-                           f_max_hz=passage.EVERY_MODE)
-    kw = dict(n_realisations=st["n_real"], numerics=num,
+    kw = dict(n_realisations=st["n_real"], numerics=st["numerics"],
               executor=st["executor"])
     directory = (out / "cache") if quick else None
     suffix = "_quick" if quick else ""
