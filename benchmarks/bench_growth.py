@@ -27,17 +27,11 @@ re-synthesis, bookkeeping).  It takes tens of minutes: run it once.
 
 import argparse
 import os
-import resource
 import time
 
+from _timing import peak_rss_mb  # benchmarks/_timing.py
+
 from railcorr import growth, params, passage
-
-
-def _peak_mb():
-    """Peak resident memory of this process and of its finished children."""
-    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return own / 1024.0, kids / 1024.0
 
 
 def _split(g):
@@ -81,7 +75,7 @@ def one_year(repeat=5):
     t0 = time.perf_counter()
     growth.grow(track, params.PASSENGER_TRAFFIC, executor="process", **kw)
     t_pool = time.perf_counter() - t0
-    mem, kids = _peak_mb()
+    mem, kids = peak_rss_mb()
 
     def line(label, sec):
         print(f"  {label:<38s}{sec:6.2f} s = {sec / one:4.1f} x one passage")
@@ -132,7 +126,7 @@ def site_years():
           f"                 {per_worker:8.1f} s "
           f"({passages / max(n_pass, 1):.2f} s each, single-worker)")
     print(f"  the rest (modes, step choice, spectra) {wall - per_worker:8.1f} s")
-    own, kids = _peak_mb()
+    own, kids = peak_rss_mb()
     print(f"  target: 22 years <= 600 s; peak memory {own:.0f} MB here, "
           f"{kids:.0f} MB a worker (target < 1 GB per worker)")
 

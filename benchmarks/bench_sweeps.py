@@ -28,22 +28,17 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import shutil
 import tempfile
 import time
 from pathlib import Path
 
+from _timing import peak_rss_mb  # benchmarks/_timing.py
+
 from railcorr import cache, params, passage, remedies, sweep
 
 TARGET_S = 600.0
 TARGET_GB = 1.0
-
-
-def _peak_gb():
-    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return own / 2**20, kids / 2**20
 
 
 def main(argv=None) -> int:
@@ -91,7 +86,7 @@ def main(argv=None) -> int:
                   f"(gate 1); record {'same' if same else 'DIFFERENT'}")
             if ok:
                 passing.append(name)
-        own, kids = _peak_gb()
+        own, kids = (mb / 1024.0 for mb in peak_rss_mb())
         print(f"{'all sweeps':22s} {total:7.1f} s = {total / 60:.1f} min "
               f"(target <= {TARGET_S / 60:.0f} min)")
         print(f"peak memory: this process {own:.2f} GB, largest worker "
