@@ -65,10 +65,15 @@ class _TrackModes(NamedTuple):
     only the displacement rows are read.  Where the input rows are the
     output rows (refined modes, scaled so), ``L_re is R_re``: every row is
     read once per step.
+
+    The profiles' states are kept in the precision of ``e_re`` (single:
+    the mode loop runs twice as many modes per vector instruction; the
+    shared rows, the outputs' sums over the blocks and everything else in
+    double; docs/model.md §9.3).
     """
 
-    e_re: np.ndarray     # (k,) exp(lam dt), the step's state transition
-    e_im: np.ndarray
+    e_re: np.ndarray     # (k,) exp(lam dt), the step's state transition,
+    e_im: np.ndarray     # float32 or float64: the precision of the state
     g_re: np.ndarray     # (k,) input weight: weight (exp(lam dt) G1 + G0 - G1)
     g_im: np.ndarray
     lam_re: np.ndarray   # (k,) eigenvalues, 1/s
@@ -86,16 +91,31 @@ class _TrackModes(NamedTuple):
 
 
 class _PatchRoughness(NamedTuple):
-    """Patch-filtered roughness along the path, per patch semi-axis.
+    """Patch-filtered roughness, per patch semi-axis, and how each step
+    reads it.
 
-    One table per profile: ``r[j]`` is profile ``j``'s (the fast kernel
-    runs all of them; the reference solver takes one, ``r`` then 2-D).
+    Node tables (:func:`railcorr.passage.setup._filter_nodes_many`): the
+    value, slope and curvature at step ``i`` in column ``j`` are
+    ``sum_l w[c, i, l] t_c[base[i] + l, j]`` with ``t_0, t_1, t_2 = r, r1,
+    r2``.  Linearised geometry: ``r``, ``r1`` and ``r2`` are one table, the
+    filtered roughness on the profile's grid, and ``w`` holds the 4-point
+    Lagrange weights of the value, the slope and the curvature at the wheel
+    (the kernel interpolates only the two columns it reads).  Envelope
+    geometry: the three tables are given at the steps, ``w`` = 1.
+    One set of tables per profile: ``r[j]`` is profile ``j``'s, read with
+    the weights of its grid, ``base[group[j]]`` and ``w[group[j]]`` (the
+    fast kernel runs all of them; the reference solver takes one:
+    ``r``, ``r1``, ``r2`` then 2-D, ``base`` 1-D, ``w`` 3-D).
     """
 
     a_grid: np.ndarray   # (n_a,) semi-axes a, m
-    r: np.ndarray        # (n_prof, n, n_a) filtered roughness, m
-    r1: np.ndarray       # (n_prof, n, n_a) its slope
-    r2: np.ndarray       # (n_prof, n, n_a) its curvature, 1/m
+    group: np.ndarray    # (n_prof,) each profile's grid: its base and w
+    base: np.ndarray     # (n_g, n) first node of each step, per grid
+    w: np.ndarray        # (n_g, 3, n, n_l) node weights: value, slope,
+                         # curvature
+    r: np.ndarray        # (n_prof, m, n_a) filtered roughness, m
+    r1: np.ndarray       # (n_prof, m, n_a) (slope: m; or the same table)
+    r2: np.ndarray       # (n_prof, m, n_a) (curvature: m; or the same)
 
 
 class _HertzTables(NamedTuple):
@@ -297,7 +317,7 @@ def _contact_inputs(i, a_prev, roughness, hertz, radius):
     ``a_prev`` of the last step; ``hertz`` (:class:`_HertzTables`) at the
     along-rail curvature ``1/R - r''``.
     """
-    S_a_grid, r_tab, r1_tab, r2_tab = roughness
+    S_a_grid, _, base, w, r_tab, r1_tab, r2_tab = roughness
     k0, dk, tab_alpha, tab_beta = hertz[0], hertz[1], hertz[2], hertz[3]
     tab_ch, tab_c11, floor, c_r2 = hertz[4], hertz[5], hertz[6], hertz[7]
     ch_fixed = hertz[8]
@@ -313,9 +333,20 @@ def _contact_inputs(i, a_prev, roughness, hertz, radius):
             j += 1
         f = (a_prev - S_a_grid[j]) / (S_a_grid[j + 1] - S_a_grid[j])
         out = 0
-    r = r_tab[i, j] * (1 - f) + r_tab[i, j + 1] * f
-    r1 = r1_tab[i, j] * (1 - f) + r1_tab[i, j + 1] * f
-    r2 = r2_tab[i, j] * (1 - f) + r2_tab[i, j + 1] * f
+    # the columns j and j + 1 at the wheel, each summed in node order
+    b = base[i]
+    v0 = v1 = s0 = s1 = c0 = c1 = 0.0
+    for l in range(w.shape[2]):
+        wv, ws, wc = w[0, i, l], w[1, i, l], w[2, i, l]
+        v0 += wv * r_tab[b + l, j]
+        v1 += wv * r_tab[b + l, j + 1]
+        s0 += ws * r1_tab[b + l, j]
+        s1 += ws * r1_tab[b + l, j + 1]
+        c0 += wc * r2_tab[b + l, j]
+        c1 += wc * r2_tab[b + l, j + 1]
+    r = v0 * (1 - f) + v1 * f
+    r1 = s0 * (1 - f) + s1 * f
+    r2 = c0 * (1 - f) + c1 * f
     kx = 1.0 / radius - c_r2 * r2
     floored = 0
     if kx < floor:
@@ -360,14 +391,16 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     """
     x, dt, speed, dofs, nw, npsi, dnpsi, g_el = path
     elem, Gw, Gv, Gr = modes.elem, modes.Gw, modes.Gv, modes.Gr
-    a_grid, r_all, r1_all, r2_all = roughness
+    a_grid, group, base_all, w_all, r_all, r1_all, r2_all = roughness
     radius, head = wheel.radius, wheel.head
     n0, f0, gamma0, vw0 = start.n0, start.f0, start.gamma0, start.vw0
     n_prof = r_all.shape[0]
     n_steps = x.shape[0]
     k = modes.e_re.shape[0]
-    wz_re = np.empty((n_prof, k))            # state predicted for the step
-    wz_im = np.empty((n_prof, k))
+    # the state predicted for the step, in the precision of the modes'
+    # transition (modes.e_re: float32 or float64, docs/model.md §9.3)
+    wz_re = np.empty((n_prof, k), modes.e_re.dtype)
+    wz_im = np.empty((n_prof, k), modes.e_re.dtype)
     for j in range(n_prof):
         wz_re[j] = start.wz_re
         wz_im[j] = start.wz_im
@@ -381,7 +414,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     a_prev = np.empty(n_prof)
     rw_z = np.zeros(n_prof)                  # modal outputs at the wheel
     rv_z = np.zeros(n_prof)
-    scratch = np.empty((8, _BLOCK))          # a block's shared rows
+    scratch = np.zeros((9, _BLOCK), modes.e_re.dtype)  # a block's rows
     counts[:, :] = 0
 
     # ---- start: the static load and creep at x[0], the same on every rail
@@ -389,8 +422,10 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     psi_res = np.full(n_prof, r_pw * n0 - head * r_pp * f0)
     w_r = start.w0 + (r_ww + g_el[0]) * n0 - head * r_wp * f0
     for j in range(n_prof):
-        res = _contact_inputs(0, 0.0, (a_grid, r_all[j], r1_all[j],
-                                       r2_all[j]), hertz, radius)
+        g = group[j]
+        res = _contact_inputs(0, 0.0, (a_grid, group, base_all[g], w_all[g],
+                                       r_all[j], r1_all[j], r2_all[j]),
+                              hertz, radius)
         r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
         zw[j] = w_r + (n0 / ch) ** (2.0 / 3.0) - r
         a_prev[j] = alpha * n0 ** (1.0 / 3.0)
@@ -426,8 +461,11 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
         c_pw = g_pw - v_load * a_pw
         c_pf = -head * (g_pf - v_load * a_pp)
         for j in range(n_prof):
-            res = _contact_inputs(i, a_prev[j], (a_grid, r_all[j], r1_all[j],
-                                                 r2_all[j]), hertz, radius)
+            g = group[j]
+            res = _contact_inputs(i, a_prev[j], (a_grid, group, base_all[g],
+                                                 w_all[g], r_all[j],
+                                                 r1_all[j], r2_all[j]),
+                                  hertz, radius)
             r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
             counts[j, 1] += res[8]
             counts[j, 2] += res[9]
@@ -521,6 +559,10 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
     for j in range(n_prof):
         rw_z[j] = 0.0
         rv_z[j] = 0.0
+    # the profiles' forces and sums in the state's precision (a store in a
+    # typed row casts; a float64 operand would make the loop float64)
+    cast = scratch[8]
+    zero = e_re[0] - e_re[0]
     for q0 in range(0, k, b):
         q1 = min(q0 + b, k)
         nb = q1 - q0
@@ -560,8 +602,8 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
         for j in range(n_prof):
             zr_j = wz_re[j, q0:q1]
             zi_j = wz_im[j, q0:q1]
-            sw = 0.0
-            sv = 0.0
+            sw = zero
+            sv = zero
             if i < 0:   # the start: outputs of the given state only
                 for t in range(nb):
                     sw += cw_re[t] * zr_j[t] - cw_im[t] * zi_j[t]
@@ -569,8 +611,10 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
                 rw_z[j] += sw
                 rv_z[j] += sv
                 continue
-            nj = n_c[j]
-            fj = f_c[j]
+            cast[0] = n_c[j]
+            cast[1] = f_c[j]
+            nj = cast[0]
+            fj = cast[1]
             for t in range(nb):
                 zr = zr_j[t]
                 zi = zi_j[t]

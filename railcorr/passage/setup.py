@@ -22,7 +22,7 @@ from scipy import signal
 from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
-from railcorr.passage.envelope import lagrange4_stack, rolling_envelope
+from railcorr.passage.envelope import lagrange4_weights, rolling_envelope
 from railcorr.passage.kernel import _HertzTables, _PatchRoughness, _Wheel
 from railcorr.passage.settings import (_check_time_step, contact_period,
                                        evaluation_window)
@@ -40,9 +40,13 @@ class _Setup:
     dnpsi: np.ndarray        # (n, 4) their derivative along the rail
     g_el: np.ndarray         # (n,) in-element flexibility, m/N
     a_grid: np.ndarray       # semi-axes of the filter table, m
-    r_tab: np.ndarray        # (n_prof, n, n_a) filtered roughness, per
-    r1_tab: np.ndarray       # (n_prof, n, n_a) its slope       profile
-    r2_tab: np.ndarray       # (n_prof, n, n_a) its curvature
+    patch_group: np.ndarray  # (n_prof,) each profile's grid (a group)
+    patch_base: np.ndarray   # (n_g, n) first node of each step's weights
+    patch_w: np.ndarray      # (n_g, 3, n, n_l) node weights: value,
+                             # slope, curvature (kernel._PatchRoughness)
+    r_tab: np.ndarray        # (n_prof, m, n_a) node tables, per profile:
+    r1_tab: np.ndarray       # filtered roughness (m), slope, curvature
+    r2_tab: np.ndarray       # (linearised: one table, three names)
     k0: float                # curvature grid start, 1/m (log-uniform)
     dk: float
     tab_alpha: np.ndarray    # Hertz coefficients over ln(curvature_along)
@@ -72,10 +76,29 @@ class _Setup:
         Every profile's (``j`` None: 3-D tables) or profile ``j``'s (2-D).
         """
         if j is None:
-            return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab,
-                                   r1=self.r1_tab, r2=self.r2_tab)
-        return _PatchRoughness(a_grid=self.a_grid, r=self.r_tab[j],
-                               r1=self.r1_tab[j], r2=self.r2_tab[j])
+            return _PatchRoughness(
+                a_grid=self.a_grid, group=self.patch_group,
+                base=self.patch_base, w=self.patch_w, r=self.r_tab,
+                r1=self.r1_tab, r2=self.r2_tab)
+        g = self.patch_group[j]
+        return _PatchRoughness(
+            a_grid=self.a_grid, group=self.patch_group[j:j + 1],
+            base=self.patch_base[g], w=self.patch_w[g], r=self.r_tab[j],
+            r1=self.r1_tab[j], r2=self.r2_tab[j])
+
+    def tables_at_steps(self):
+        """The filtered roughness, slope and curvature at the wheel, each
+        (n_prof, n, n_a): the values the kernel reads at each step, every
+        column (:func:`_at_steps`)."""
+        out = [np.empty((self.r_tab.shape[0], self.x.size, self.a_grid.size))
+               for _ in range(3)]
+        for j, g in enumerate(self.patch_group):
+            got = _at_steps(self.patch_base[g], self.patch_w[g],
+                            (self.r_tab[j:j + 1], self.r1_tab[j:j + 1],
+                             self.r2_tab[j:j + 1]))
+            for o, t in zip(out, got):
+                o[j] = t[0]
+        return tuple(out)
 
     def hertz_tables(self) -> _HertzTables:
         """The Hertz tables and their switches, grouped for the kernel."""
@@ -153,21 +176,28 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
     # the profiles on one grid (a growth step's realisations: all) share
     # the taper, the filter weights and the interpolation: one stack
     groups = _shared_grids(profiles)
-    tabs = None
-    for who in groups:
+    group = np.empty(len(profiles), dtype=np.intp)
+    bases, weights, got = [], [], []
+    for g, who in enumerate(groups):
         grid = profiles[who[0]].x
         fade = _taper_weights(grid, x0, numerics.taper_bays * s)
         rs = np.stack([profiles[j].r * fade for j in who])
-        got = _filter_tables_many(grid[0], profiles[who[0]].dx, rs, x, a_grid,
-                                  numerics.contact_geometry,
-                                  wheelset.wheel_radius)
-        if len(groups) == 1:
-            tabs = got
-        else:
-            if tabs is None:
-                tabs = np.empty((3, len(profiles), x.size, a_grid.size))
-            for t, g in zip(tabs, got):
-                t[who] = g
+        base, w, tabs = _filter_nodes_many(
+            grid[0], profiles[who[0]].dx, rs, x, a_grid,
+            numerics.contact_geometry, wheelset.wheel_radius)
+        group[who] = g
+        bases.append(base)
+        weights.append(w)
+        got.append(tabs)
+    if len(groups) > 1:
+        # several grids: every profile's node tables in one stack, each
+        # group reading its own rows with its own weights
+        m = max(t[0].shape[1] for t in got)
+        tabs = tuple(np.zeros((len(profiles), m, a_grid.size))
+                     for _ in range(3))
+        for who, tg in zip(groups, got):
+            for t, part in zip(tabs, tg):
+                t[who, :part.shape[1]] = part
     r_tab, r1_tab, r2_tab = tabs
 
     k0, dk, ta, tb, tch, tc11 = _hertz_tables(wheelset, contact,
@@ -191,7 +221,8 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
         dnpsi=np.ascontiguousarray(dnpsi),
         g_el=(element_flexibility(model, x_load) if numerics.enrich_elements
               else np.zeros(x.size)),
-        a_grid=a_grid, r_tab=r_tab, r1_tab=r1_tab, r2_tab=r2_tab,
+        a_grid=a_grid, patch_group=group, patch_base=np.stack(bases),
+        patch_w=np.stack(weights), r_tab=r_tab, r1_tab=r1_tab, r2_tab=r2_tab,
         k0=k0, dk=dk, tab_alpha=ta, tab_beta=tb, tab_ch=tch, tab_c11=tc11,
         p0=n0, torque=wheelset.driving_torque, mass=wheelset.wheel_mass,
         inertia=wheelset.wheel_inertia, radius=wheelset.wheel_radius,
@@ -208,8 +239,8 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
 def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None):
     """Patch-filtered roughness, slope and curvature along the wheel path.
 
-    One profile's tables (:func:`_filter_tables_many`, which a passage
-    uses for all its profiles at once).
+    One profile's tables at the wheel positions (:func:`_filter_nodes_many`
+    carried to the steps by :func:`_at_steps`).
 
     Returns
     -------
@@ -223,7 +254,30 @@ def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None):
 
 def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
                         radius=None):
-    """Patch-filtered roughness, slope and curvature of profiles on one grid.
+    """:func:`_filter_nodes_many` at the wheel positions: the filtered
+    roughness, slope and curvature, each (n_profiles, x.size, a_grid.size)."""
+    return _at_steps(*_filter_nodes_many(grid_x0, dx, rs, x, a_grid,
+                                         geometry, radius))
+
+
+def _at_steps(base, w, tabs):
+    """The node tables ``tabs`` read with the weights ``w`` from the nodes
+    ``base`` on (:class:`railcorr.passage.kernel._PatchRoughness`): the
+    value, slope and curvature at every step, every column, each
+    (n_profiles, n, n_a), summed in node order as the kernel sums."""
+    out = []
+    for c, tab in enumerate(tabs):
+        acc = np.zeros((tab.shape[0], base.size, tab.shape[2]))
+        for lag in range(w.shape[2]):
+            acc += w[c, :, lag, None] * tab[:, base + lag, :]
+        out.append(acc)
+    return tuple(out)
+
+
+def _filter_nodes_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
+                       radius=None):
+    """Patch-filtered roughness of profiles on one grid, and how the wheel
+    reads it (:class:`railcorr.passage.kernel._PatchRoughness`).
 
     For each patch semi-axis of ``a_grid`` the filter of
     :func:`railcorr.roughness.patch_filter` is applied on the profiles'
@@ -234,12 +288,13 @@ def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
     profiles and semi-axes; within 1e-15 of the largest filtered value of
     the direct correlation ``numpy.correlate`` of each profile and weight).
 
-    ``geometry="linearised"`` (the default, docs/model.md §9): the result
-    is carried to the wheel positions by 4-point (cubic) Lagrange
-    interpolation (:func:`railcorr.passage.envelope.lagrange4_stack`,
-    compiled, all profiles at once), which also gives the slope
-    and the curvature (errors O(dx^4), O(dx^3), O(dx^2) for the smooth
-    filtered profile): all three at the wheel centre.
+    ``geometry="linearised"`` (the default, docs/model.md §9): the
+    filtered profile stays on its grid, and the kernel carries the two
+    columns it reads at each step to the wheel by 4-point (cubic) Lagrange
+    interpolation (:func:`railcorr.passage.envelope.lagrange4_weights`),
+    which also gives the slope and the curvature (errors O(dx^4), O(dx^3),
+    O(dx^2) for the smooth filtered profile): all three at the wheel
+    centre.
 
     ``geometry="envelope"``: the wheel of ``radius`` rolls over each
     filtered profile (:func:`railcorr.passage.envelope.rolling_envelope`).
@@ -252,7 +307,8 @@ def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
     first because the patch filter describes how the elastic patch sees
     the rail (the surface a wheel with a patch of semi-axis ``a`` rests
     on); a rigid circle is rolled over that surface, not over the raw
-    samples, which no patch of finite size follows.
+    samples, which no patch of finite size follows.  These tables are
+    made at the steps (weight 1 on one node).
 
     Parameters
     ----------
@@ -270,8 +326,16 @@ def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
 
     Returns
     -------
-    r, r1, r2 : numpy.ndarray, shape (n_profiles, x.size, a_grid.size)
-        Filtered roughness (m), slope (-) and curvature (1/m), C-contiguous.
+    base : numpy.ndarray of int, shape (x.size,)
+        The first node each step reads.
+    w : numpy.ndarray, shape (3, x.size, n_l)
+        The weights of the ``n_l`` nodes from ``base`` on, for the value,
+        the slope and the curvature (4 Lagrange weights, or 1).
+    tabs : tuple of three numpy.ndarray, shape (n_profiles, m, a_grid.size)
+        The node tables of the value, slope and curvature, C-contiguous
+        (linearised: the filtered roughness on the grid, m, three times
+        the same array; envelope: roughness (m), slope (-) and curvature
+        (1/m) at the steps).
     """
     n_prof, n_r = rs.shape
     k_max = int(np.ceil(a_grid.max() / dx)) + 2
@@ -288,8 +352,9 @@ def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
     seg = rs[:, i0 - k_max:i1 + k_max]
     w = _patch_weights(float(dx), k_max, tuple(float(a) for a in a_grid))
     # rf[p, i, j] = sum_k seg[p, i + k] w[j, k]: a correlation, by FFT
-    rf = signal.oaconvolve(seg[:, :, None], w.T[None, ::-1, :],
-                           mode="valid", axes=1)      # (n_prof, i1 - i0, n_a)
+    rf = np.ascontiguousarray(signal.oaconvolve(
+        seg[:, :, None], w.T[None, ::-1, :], mode="valid",
+        axes=1))                                   # (n_prof, i1 - i0, n_a)
     if geometry == "envelope":
         x_rf = grid_x0 + dx * i0
         tabs = np.empty((3, n_prof, x.size, a_grid.size))
@@ -298,9 +363,12 @@ def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
                 t = rolling_envelope(rf[p, :, j], dx, x, radius, x0=x_rf)
                 for q, row in enumerate((0, 2, 3)):
                     tabs[q, p, :, j] = t[row]
-        return tuple(tabs)
+        return (np.arange(x.size), np.ones((3, x.size, 1)),
+                tuple(np.ascontiguousarray(t) for t in tabs))
     # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
-    return tuple(lagrange4_stack((x - grid_x0) / dx - i0, rf, dx))
+    i, w0, w1, w2 = lagrange4_weights((x - grid_x0) / dx - i0, rf.shape[1],
+                                      dx)
+    return i - 1, np.stack([w0, w1, w2]), (rf, rf, rf)
 
 
 @functools.lru_cache(maxsize=16)
