@@ -18,13 +18,24 @@ from __future__ import annotations
 import contextlib
 
 
+_CONTROLLER = []   # threadpoolctl's controller, made at the first call
+
+
 def one_thread():
     """A context in which the BLAS runs on one thread.
 
     Uses threadpoolctl when it is installed, else leaves the BLAS as it is.
+    The libraries are looked up once, at the first call (2-3 ms each time
+    otherwise; a passage and a growth run enter this context several
+    times): railcorr has imported numpy's and scipy's BLAS by then.
     """
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:  # pragma: no cover
+    if not _CONTROLLER:
+        try:
+            from threadpoolctl import ThreadpoolController
+        except ImportError:  # pragma: no cover
+            _CONTROLLER.append(None)
+        else:
+            _CONTROLLER.append(ThreadpoolController())
+    if _CONTROLLER[0] is None:  # pragma: no cover
         return contextlib.nullcontext()
-    return threadpool_limits(limits=1, user_api="blas")
+    return _CONTROLLER[0].limit(limits=1, user_api="blas")

@@ -222,12 +222,13 @@ class _Setup:
         fade[m - edge:] = ramp[::-1]
         self.fade = fade
         self.r = np.array(prof.r, dtype=float)
+        self.wx = _window_grid(self.x, self.i0, self.n)
 
     def window(self, r=None):
-        """The analysed window of the rail (a copy)."""
+        """The analysed window of the rail (a copy; its grid, read-only, is
+        shared by the windows of every step)."""
         r = self.r if r is None else r
-        return rough.Profile(x=self.x[self.i0:self.i0 + self.n].copy(),
-                             r=r[self.i0:self.i0 + self.n].copy())
+        return rough.Profile(x=self.wx, r=r[self.i0:self.i0 + self.n].copy())
 
     def levels(self, lam_min, lam_max, r=None):
         return rough.band_levels(self.window(r), lambda_min_m=lam_min,
@@ -240,8 +241,27 @@ class _Setup:
         return r
 
     def wear_window(self, depth):
-        return rough.Profile(x=self.x[self.i0:self.i0 + self.n].copy(),
+        return rough.Profile(x=self.wx,
                              r=depth[self.edge:self.edge + self.n].copy())
+
+
+#: The analysed windows' grids: (id(x), i0, n) -> (x, the window's grid);
+#: the realisations of a run share their rail's grid, so they share this
+_WINDOW_GRIDS: dict = {}
+
+
+def _window_grid(x, i0, n):
+    """``x[i0:i0 + n]`` as a checked, read-only Profile grid, made once for
+    the realisations on ``x`` (a Profile on it then shares it, unchecked:
+    :data:`railcorr.roughness.profile._CHECKED_GRIDS`)."""
+    key = (id(x), i0, n)
+    hit = _WINDOW_GRIDS.get(key)
+    if hit is None or hit[0] is not x:
+        if len(_WINDOW_GRIDS) >= 8:
+            _WINDOW_GRIDS.pop(next(iter(_WINDOW_GRIDS)))
+        grid = rough.Profile(x=x[i0:i0 + n].copy(), r=np.zeros(n)).x
+        hit = _WINDOW_GRIDS[key] = (x, grid)
+    return hit[1]
 
 
 def _levels(setups, lam_min, lam_max, rs=None):

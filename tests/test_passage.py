@@ -480,10 +480,11 @@ def _direct_filter_tables(profile, x0, taper, x, a_grid):
 
 
 def test_batched_filter_tables_equal_the_direct_per_profile_ones():
-    """The filter tables of a batch (one FFT correlation over the stack of
-    profiles and semi-axes, one compiled Lagrange gather) are the direct
-    per-profile arithmetic within 1e-12 of each table's largest value, and
-    a profile's tables do not depend on the batch (bit for bit)."""
+    """The filter tables of a batch (the compiled symmetric correlation of
+    every profile, read at the wheel with the Lagrange weights) are the
+    direct per-profile arithmetic within 1e-12 of each table's largest
+    value, and a profile's tables do not depend on the batch (bit for
+    bit)."""
     from railcorr.passage import setup
 
     profs = [_rough(TRACK), _rough(TRACK, seed=5, scale=3.0), _smooth(TRACK)]
@@ -506,6 +507,36 @@ def test_batched_filter_tables_equal_the_direct_per_profile_ones():
     for name in ("r_tab", "r1_tab", "r2_tab"):
         np.testing.assert_array_equal(getattr(one, name)[0],
                                       getattr(batch, name)[1])
+
+
+def test_folded_correlation_is_the_full_one_and_refuses_odd_filters():
+    """The symmetric correlation with each filter's own half-width is
+    numpy.correlate with the full taps (to round-off); an asymmetric filter
+    or an even number of taps is refused, not folded."""
+    from railcorr.passage import correlate
+
+    rng = np.random.default_rng(4)
+    c = 6
+    w = np.zeros((3, 2 * c + 1))
+    for j, half_width in enumerate((0, 2, 6)):
+        taps = rng.uniform(0.1, 1.0, half_width + 1)
+        w[j, c - half_width:c + 1] = taps[::-1]
+        w[j, c:c + half_width + 1] = taps
+    half, k = correlate.folded_weights(w)
+    np.testing.assert_array_equal(k, [0, 2, 6])
+    seg = rng.normal(size=(2, 500))
+    out = correlate.correlate_folded(seg, half, k,
+                                     np.empty((2, 3, 500 - 2 * c)), block=64)
+    for p in range(2):
+        for j in range(3):
+            want = np.correlate(seg[p], w[j], mode="valid")
+            np.testing.assert_allclose(out[p, j], want, rtol=0, atol=1e-13)
+    w_bad = w.copy()
+    w_bad[2, 0] += 1e-3
+    with pytest.raises(ValueError, match="not symmetric"):
+        correlate.folded_weights(w_bad)
+    with pytest.raises(ValueError, match="odd number of taps"):
+        correlate.folded_weights(w[:, :-1])
 
 
 def test_lagrange4_is_exact_for_a_cubic_and_refuses_outside_nodes():

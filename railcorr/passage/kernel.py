@@ -96,7 +96,7 @@ class _PatchRoughness(NamedTuple):
 
     Node tables (:func:`railcorr.passage.setup._filter_nodes_many`): the
     value, slope and curvature at step ``i`` in column ``j`` are
-    ``sum_l w[c, i, l] t_c[base[i] + l, j]`` with ``t_0, t_1, t_2 = r, r1,
+    ``sum_l w[c, i, l] t_c[j, base[i] + l]`` with ``t_0, t_1, t_2 = r, r1,
     r2``.  Linearised geometry: ``r``, ``r1`` and ``r2`` are one table, the
     filtered roughness on the profile's grid, and ``w`` holds the 4-point
     Lagrange weights of the value, the slope and the curvature at the wheel
@@ -113,9 +113,9 @@ class _PatchRoughness(NamedTuple):
     base: np.ndarray     # (n_g, n) first node of each step, per grid
     w: np.ndarray        # (n_g, 3, n, n_l) node weights: value, slope,
                          # curvature
-    r: np.ndarray        # (n_prof, m, n_a) filtered roughness, m
-    r1: np.ndarray       # (n_prof, m, n_a) (slope: m; or the same table)
-    r2: np.ndarray       # (n_prof, m, n_a) (curvature: m; or the same)
+    r: np.ndarray        # (n_prof, n_a, m) filtered roughness, m
+    r1: np.ndarray       # (n_prof, n_a, m) (slope: m; or the same table)
+    r2: np.ndarray       # (n_prof, n_a, m) (curvature: m; or the same)
 
 
 class _HertzTables(NamedTuple):
@@ -338,12 +338,12 @@ def _contact_inputs(i, a_prev, roughness, hertz, radius):
     v0 = v1 = s0 = s1 = c0 = c1 = 0.0
     for l in range(w.shape[2]):
         wv, ws, wc = w[0, i, l], w[1, i, l], w[2, i, l]
-        v0 += wv * r_tab[b + l, j]
-        v1 += wv * r_tab[b + l, j + 1]
-        s0 += ws * r1_tab[b + l, j]
-        s1 += ws * r1_tab[b + l, j + 1]
-        c0 += wc * r2_tab[b + l, j]
-        c1 += wc * r2_tab[b + l, j + 1]
+        v0 += wv * r_tab[j, b + l]
+        v1 += wv * r_tab[j + 1, b + l]
+        s0 += ws * r1_tab[j, b + l]
+        s1 += ws * r1_tab[j + 1, b + l]
+        c0 += wc * r2_tab[j, b + l]
+        c1 += wc * r2_tab[j + 1, b + l]
     r = v0 * (1 - f) + v1 * f
     r1 = s0 * (1 - f) + s1 * f
     r2 = c0 * (1 - f) + c1 * f

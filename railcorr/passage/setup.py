@@ -17,11 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse.linalg as spla
-from scipy import signal
 
 from railcorr import contact as hz
 from railcorr import roughness as rough
 from railcorr import track as trk
+from railcorr.passage.correlate import correlate_folded, folded_weights
 from railcorr.passage.envelope import lagrange4_weights, rolling_envelope
 from railcorr.passage.kernel import _HertzTables, _PatchRoughness, _Wheel
 from railcorr.passage.settings import (_check_time_step, contact_period,
@@ -44,7 +44,7 @@ class _Setup:
     patch_base: np.ndarray   # (n_g, n) first node of each step's weights
     patch_w: np.ndarray      # (n_g, 3, n, n_l) node weights: value,
                              # slope, curvature (kernel._PatchRoughness)
-    r_tab: np.ndarray        # (n_prof, m, n_a) node tables, per profile:
+    r_tab: np.ndarray        # (n_prof, n_a, m) node tables, per profile:
     r1_tab: np.ndarray       # filtered roughness (m), slope, curvature
     r2_tab: np.ndarray       # (linearised: one table, three names)
     k0: float                # curvature grid start, 1/m (log-uniform)
@@ -192,12 +192,12 @@ def _prepare(track, wheelset, profiles, speed, contact, numerics,
     if len(groups) > 1:
         # several grids: every profile's node tables in one stack, each
         # group reading its own rows with its own weights
-        m = max(t[0].shape[1] for t in got)
-        tabs = tuple(np.zeros((len(profiles), m, a_grid.size))
+        m = max(t[0].shape[2] for t in got)
+        tabs = tuple(np.zeros((len(profiles), a_grid.size, m))
                      for _ in range(3))
         for who, tg in zip(groups, got):
             for t, part in zip(tabs, tg):
-                t[who, :part.shape[1]] = part
+                t[who, :, :part.shape[2]] = part
     r_tab, r1_tab, r2_tab = tabs
 
     k0, dk, ta, tb, tch, tc11 = _hertz_tables(wheelset, contact,
@@ -267,9 +267,9 @@ def _at_steps(base, w, tabs):
     (n_profiles, n, n_a), summed in node order as the kernel sums."""
     out = []
     for c, tab in enumerate(tabs):
-        acc = np.zeros((tab.shape[0], base.size, tab.shape[2]))
+        acc = np.zeros((tab.shape[0], base.size, tab.shape[1]))
         for lag in range(w.shape[2]):
-            acc += w[c, :, lag, None] * tab[:, base + lag, :]
+            acc += w[c, :, lag, None] * tab[:, :, base + lag].transpose(0, 2, 1)
         out.append(acc)
     return tuple(out)
 
@@ -283,10 +283,12 @@ def _filter_nodes_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
     :func:`railcorr.roughness.patch_filter` is applied on the profiles'
     shared grid -- there it is a fixed set of weights
     (:func:`_patch_weights`, obtained from ``patch_filter`` itself applied
-    to a unit impulse, so the definition is shared), correlated with every
-    profile at once by FFT (``scipy.signal.oaconvolve`` over the stack of
-    profiles and semi-axes; within 1e-15 of the largest filtered value of
-    the direct correlation ``numpy.correlate`` of each profile and weight).
+    to a unit impulse, so the definition is shared), symmetric about the
+    patch centre, correlated with every profile by a compiled loop that
+    sums the pairs of samples at equal offsets once for all semi-axes
+    (:func:`railcorr.passage.correlate.correlate_folded`; within 1e-14 of
+    the largest filtered value of the direct correlation ``numpy.correlate``
+    of each profile and weight).
 
     ``geometry="linearised"`` (the default, docs/model.md §9): the
     filtered profile stays on its grid, and the kernel carries the two
@@ -331,7 +333,7 @@ def _filter_nodes_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
     w : numpy.ndarray, shape (3, x.size, n_l)
         The weights of the ``n_l`` nodes from ``base`` on, for the value,
         the slope and the curvature (4 Lagrange weights, or 1).
-    tabs : tuple of three numpy.ndarray, shape (n_profiles, m, a_grid.size)
+    tabs : tuple of three numpy.ndarray, shape (n_profiles, a_grid.size, m)
         The node tables of the value, slope and curvature, C-contiguous
         (linearised: the filtered roughness on the grid, m, three times
         the same array; envelope: roughness (m), slope (-) and curvature
@@ -349,24 +351,24 @@ def _filter_nodes_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
         # far as the profile allows (beyond, the window is cut: the ends of
         # the path are in the tapered run-in and the run-out)
         i0, i1 = k_max, n_r - k_max
-    seg = rs[:, i0 - k_max:i1 + k_max]
-    w = _patch_weights(float(dx), k_max, tuple(float(a) for a in a_grid))
-    # rf[p, i, j] = sum_k seg[p, i + k] w[j, k]: a correlation, by FFT
-    rf = np.ascontiguousarray(signal.oaconvolve(
-        seg[:, :, None], w.T[None, ::-1, :], mode="valid",
-        axes=1))                                   # (n_prof, i1 - i0, n_a)
+    seg = np.ascontiguousarray(rs[:, i0 - k_max:i1 + k_max])
+    half, k_half = _folded_patch_weights(float(dx), k_max,
+                                         tuple(float(a) for a in a_grid))
+    # rf[p, j, i] = sum_k seg[p, i + k] w[j, k]: a symmetric correlation
+    rf = correlate_folded(seg, half, k_half,
+                          np.empty((n_prof, a_grid.size, i1 - i0)))
     if geometry == "envelope":
         x_rf = grid_x0 + dx * i0
-        tabs = np.empty((3, n_prof, x.size, a_grid.size))
+        tabs = np.empty((3, n_prof, a_grid.size, x.size))
         for p in range(n_prof):
             for j in range(a_grid.size):
-                t = rolling_envelope(rf[p, :, j], dx, x, radius, x0=x_rf)
+                t = rolling_envelope(rf[p, j], dx, x, radius, x0=x_rf)
                 for q, row in enumerate((0, 2, 3)):
-                    tabs[q, p, :, j] = t[row]
+                    tabs[q, p, j] = t[row]
         return (np.arange(x.size), np.ones((3, x.size, 1)),
                 tuple(np.ascontiguousarray(t) for t in tabs))
     # 4-point Lagrange on nodes i-1, i, i+1, i+2 around each position
-    i, w0, w1, w2 = lagrange4_weights((x - grid_x0) / dx - i0, rf.shape[1],
+    i, w0, w1, w2 = lagrange4_weights((x - grid_x0) / dx - i0, rf.shape[2],
                                       dx)
     return i - 1, np.stack([w0, w1, w2]), (rf, rf, rf)
 
@@ -387,6 +389,16 @@ def _patch_weights(dx, k_max, a_grid):
     w = np.array([rough.patch_filter(impulse, -offsets, a) for a in a_grid])
     w.setflags(write=False)
     return w
+
+
+@functools.lru_cache(maxsize=16)
+def _folded_patch_weights(dx, k_max, a_grid):
+    """:func:`_patch_weights` folded about the patch centre
+    (:func:`railcorr.passage.correlate.folded_weights`), kept likewise."""
+    half, k = folded_weights(_patch_weights(dx, k_max, a_grid))
+    half.setflags(write=False)
+    k.setflags(write=False)
+    return half, k
 
 
 def _shared_grids(profiles):

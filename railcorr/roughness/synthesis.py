@@ -207,7 +207,9 @@ def synthesize_many(spectrum: pd.Series, length_m: float, seeds,
     phases = np.stack([p[2] for p in parts])
     x = float(x0_m) + dx * np.arange(n)
     rs = _sum_of_sines(float(x0_m), dx, n, kappa, amp, phases)
-    return [Profile(x, r) for r in rs]
+    first = Profile(x, rs[0])
+    # the others share the first one's checked, read-only grid
+    return [first] + [Profile(first.x, r) for r in rs[1:]]
 
 
 def _sum_of_sines(x0: float, dx: float, n: int, kappa: np.ndarray,
