@@ -86,11 +86,9 @@ def depth_rate(speed, creep_force, creepage, b, contact_speed, wear):
     vc = np.asarray(contact_speed, dtype=float)
     power = speed * F * g  # frictional power P_f, W (>= 0: F and g agree)
     out = np.zeros(np.broadcast(F, g, b, vc).shape)
-    ok = b > 0
     scale = wear.coefficient / wear.rail_density * 2.0 / np.pi
-    out[ok] = (scale * np.broadcast_to(power, out.shape)[ok]
-               / (np.broadcast_to(b, out.shape)[ok]
-                  * np.broadcast_to(vc, out.shape)[ok]))
+    np.divide(scale * power, b * vc, out=out, where=np.broadcast_to(
+        b > 0, out.shape))
     return out
 
 
@@ -430,10 +428,21 @@ def moving_mean(values, n):
     m = v.shape[-1]
     half_lo = (n - 1) // 2
     half_hi = n - 1 - half_lo
-    idx = np.arange(m)
-    lo = np.clip(idx - half_lo, 0, m)
-    hi = np.clip(idx + half_hi + 1, 0, m)
-    return (c[..., hi] - c[..., lo]) / (hi - lo)
+    if m < n:                        # no full window: every one is cut
+        idx = np.arange(m)
+        lo = np.clip(idx - half_lo, 0, m)
+        hi = np.clip(idx + half_hi + 1, 0, m)
+        return (c[..., hi] - c[..., lo]) / (hi - lo)
+    out = np.empty(v.shape)
+    # the full windows [i - half_lo, i + half_hi] by slices, the cut ones
+    # at the two ends by their own lengths
+    out[..., half_lo:m - half_hi] = (c[..., n:] - c[..., :m - n + 1]) / n
+    head = np.arange(half_lo)
+    out[..., :half_lo] = c[..., head + half_hi + 1] / (head + half_hi + 1)
+    tail = np.arange(m - half_hi, m)
+    out[..., m - half_hi:] = (c[..., m, None] - c[..., tail - half_lo]) / (
+        m - (tail - half_lo))
+    return out
 
 
 def deposit(x_wear, depth, x_grid, max_gap=None):

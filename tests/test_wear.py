@@ -55,6 +55,21 @@ def test_wear_offset_models():
         wr.wear_offset("kalker", a, F, N, 0.4)
 
 
+@pytest.mark.parametrize("n", [2, 3, 20, 21, 60])
+def test_moving_mean_is_the_mean_of_each_window(n):
+    """Every output is the mean of its centred window, cut at the ends
+    (also where no window is whole, n > samples), along the last axis."""
+    rng = np.random.default_rng(n)
+    for m in (50, 7):
+        v = rng.normal(size=(2, m))
+        got = wr.moving_mean(v, n)
+        lo_half = (n - 1) // 2
+        for i in range(m):
+            lo, hi = max(0, i - lo_half), min(m, i + n - lo_half)
+            np.testing.assert_allclose(got[:, i], v[:, lo:hi].mean(axis=1),
+                                       rtol=0, atol=1e-14)
+
+
 def test_moving_mean_keeps_the_mean_of_a_periodic_signal():
     t = np.arange(2000)
     x = 1.0 + np.sin(2 * np.pi * t / 20)
