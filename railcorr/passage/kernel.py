@@ -363,9 +363,14 @@ def _contact_inputs(i, a_prev, roughness, hertz, radius):
     return r, r1, r2, kx, alpha, beta, ch, c11, floored, out
 
 
-#: Modes per block of the mode loop: the block's combined rows and every
-#: profile's states stay in the L1 cache while the profiles run over it.
-_BLOCK = 128
+#: Modes per block of the mode loop: the block's shared rows (9 x 384
+#: values) stay in the L1 cache while every profile's states stream past
+#: them.  Each block costs every profile two horizontal sums and a loop
+#: set-up, which at 128 modes a block were a tenth of a batch's time loop:
+#: measured (seven rails, interleaved, best of ten) 0.35 s at 128 and
+#: 0.32 s at 384 on the 16 kHz basis (609 modes, double), 0.48 and 0.45 s
+#: on every mode (1,048); 640 is as fast on 609 modes, slower on 1,048.
+_BLOCK = 384
 
 
 @_njit
