@@ -3,7 +3,7 @@
 Prints the wall time of one year of passenger traffic (7 realisations, 20
 evaluated bays, one step: the seven passages in one compiled loop,
 :func:`railcorr.passage.simulate_many`) run serially, as a multiple of one
-passage (target: at most 3; the passage and the year are run in turn, five
+passage (target: at most 3; the passage and the year are run in turn, nine
 times, and the best of each is taken), split into the kernel (the
 passages' time loop: ``diagnostics["loop_s"]``, the fast solver's
 :func:`railcorr.passage.fast._run_fast` with its start state and element
@@ -42,7 +42,7 @@ def _split(g):
             sum(d.get("loop_s", 0.0) for d in diags))
 
 
-def one_year(repeat=5):
+def one_year(repeat=9):
     from railcorr import roughness as rough
 
     track = params.SILENT_TRACK
