@@ -14,8 +14,10 @@ and each semi-axis reads only its own half-width ``K_j`` of them (from 1
 tap at the smallest patch to 38 at the largest on 0.5 mm): 282 multiply-
 adds per sample for the passage's 16 semi-axes, against 548 for the full
 taps.  Measured on the development machine (seven 31,000-sample
-profiles): 0.018 s, against 0.039-0.048 s for ``scipy.signal.oaconvolve``
-over the same stack, the same values within 4e-15 of the largest.
+profiles, blocks of 64 samples, four offsets a pass): 0.012-0.014 s,
+against 0.039-0.048 s for ``scipy.signal.oaconvolve`` over the same stack
+(blocks of 256, one offset a pass: 0.016-0.018 s), the same values within
+4e-15 of the largest.
 """
 
 from __future__ import annotations
@@ -61,7 +63,7 @@ def folded_weights(w):
 
 
 @_njit
-def correlate_folded(seg, half, k, out, block=256):
+def correlate_folded(seg, half, k, out, block=64):
     """``out[p, j, i] = sum_d half[j, |d|] seg[p, i + c + d]``, |d| <= k[j].
 
     ``seg`` (n_prof, m + 2 c), ``half`` and ``k`` from
@@ -88,8 +90,22 @@ def correlate_folded(seg, half, k, out, block=256):
                 w0 = half[j, 0]
                 for t in range(nb):
                     o[t] = w0 * pairs[0, t]
-                for d in range(1, k[j] + 1):
-                    wd = half[j, d]
+                # four offsets a pass: one load and store of the output
+                # per four multiply-adds
+                d = 1
+                while d + 3 <= k[j]:
+                    wa, wb = half[j, d], half[j, d + 1]
+                    wc, wd = half[j, d + 2], half[j, d + 3]
+                    pa, pb = pairs[d], pairs[d + 1]
+                    pc, pd = pairs[d + 2], pairs[d + 3]
                     for t in range(nb):
-                        o[t] += wd * pairs[d, t]
+                        o[t] += (wa * pa[t] + wb * pb[t]) + (wc * pc[t]
+                                                             + wd * pd[t])
+                    d += 4
+                while d <= k[j]:
+                    wa = half[j, d]
+                    pa = pairs[d]
+                    for t in range(nb):
+                        o[t] += wa * pa[t]
+                    d += 1
     return out
