@@ -289,6 +289,33 @@ def test_mode_precision_refuses_other_values():
         passage.Numerics(mode_precision="half")
 
 
+@pytest.mark.parametrize("options", [
+    {}, dict(wear_offset="none", contact_shift=False),
+    dict(wear_offset=-0.3, contact_speed=False, averaging_window=1e-5)])
+def test_compiled_wear_is_the_numpy_one(options):
+    """The wear of a passage by the paper's rules in one compiled pass
+    (passage.finish) is the composition of railcorr.wear's numpy functions
+    bit for bit: contact speed, wear depth on the grid, reversals; with the
+    Carter offset, none or a fixed one, the contact shift and speed off,
+    and a one-step mean."""
+    import importlib
+
+    sim = importlib.import_module("railcorr.passage.simulate")
+    from railcorr.passage import fast, setup
+
+    num = dataclasses.replace(SHORT, **options)
+    S = setup._prepare(TRACK, WHEEL, [_rough(TRACK, scale=3.0)],
+                       WHEEL.nominal_speed, params.CONTACT, num)
+    out = fast._run_fast(S, TRACK, num)[0][0]
+    got, want = (sim._finish(S, out, TRACK, WHEEL, params.CONTACT,
+                             params.WEAR, num, "fast", compiled=c)
+                 for c in (True, False))
+    for name in ("contact_speed", "wear_depth", "frictional_power"):
+        np.testing.assert_array_equal(getattr(got, name), getattr(want, name))
+    assert got.diagnostics == want.diagnostics
+    assert np.abs(got.wear_depth).max() > 0
+
+
 def test_time_step_convergence():
     prof = _rough(TRACK)
     runs = [passage.simulate(TRACK, WHEEL, prof, numerics=dataclasses.replace(

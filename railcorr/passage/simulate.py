@@ -70,6 +70,7 @@ from railcorr import track as trk
 from railcorr import wear as wr
 from railcorr.params import (CONTACT, WEAR, Contact, Track, Wear, Wheelset,
                              kmh)
+from railcorr.passage import finish as fin
 from railcorr.passage.envelope import bridged_gaps
 from railcorr.passage.fast import _run_fast
 from railcorr.passage.reference import _run_reference
@@ -240,9 +241,19 @@ def _warn_outside(result: PassageResult, validity: Validity):
             stacklevel=4)
 
 
-def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
+def _finish(S, out, track, wheelset, contact, wear, numerics, solver,
+            compiled=True):
+    """The result of one rail's passage from its outputs ``out`` (12, n):
+    the wear by the paper's rules through the compiled twin
+    (:func:`railcorr.passage.finish.wear_centres`, bit for bit the numpy
+    composition that ``compiled=False`` and the other rules use)."""
     N, F, gam, a, b, zw, w_r, us, r, r1, r2, kx = out
     R = wheelset.wheel_radius
+    envelope = numerics.contact_geometry == "envelope"
+    if (compiled and not envelope and numerics.wear_spreading == "centre"
+            and numerics.wear_products == "full"):
+        return _finish_compiled(S, out, track, wheelset, contact, wear,
+                                numerics, solver)
     # contact-point speed v / (1 - R r''), with the same floor as Hertz
     if numerics.contact_speed:
         vc = S.speed / np.maximum(1.0 - R * r2, numerics.curvature_floor)
@@ -253,7 +264,6 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
                                          (S.f0, S.gamma0, b[0], S.speed))
     else:
         depth = wr.depth_rate(S.speed, F, gam, b, vc, wear)
-    envelope = numerics.contact_geometry == "envelope"
     if envelope:
         # the contact point of the envelope: r1 is the slope there.  Each
         # column of the filter table has its own, never decreasing; their
@@ -267,9 +277,7 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
         x_contact = S.x + R * r1
     else:
         x_contact = S.x.copy()
-    x_start, x_end = evaluation_window(track, numerics)
-    n_grid = int(round((x_end - x_start) / numerics.wear_dx))
-    grid = x_start + numerics.wear_dx * np.arange(n_grid)
+    grid = _wear_grid(track, numerics)
     max_gap = BRIDGE_JUMP_STEPS * S.speed * S.dt if envelope else None
     if numerics.wear_spreading == "centre":
         # the paper: the 0.2 ms mean, put at the wear centre
@@ -284,14 +292,8 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
         depth_grid = wr.spread(x_contact, depth, vc * S.dt, a, q, grid,
                                numerics.wear_spreading)
         reversals = int(np.count_nonzero(np.diff(x_contact) <= 0))
-    res = PassageResult(
-        time=S.dt * np.arange(S.x.size), x=S.x, normal_force=N,
-        creep_force=F, creepage=gam, a=a, b=b, contact_speed=vc,
-        wheel_displacement=zw, rail_displacement=w_r,
-        rail_surface_velocity=us, roughness=r,
-        frictional_power=S.speed * F * gam, wear_x=grid,
-        wear_depth=depth_grid, speed=S.speed, track=track,
-        wheelset=wheelset, solver=solver, numerics=numerics)
+    res = _result(S, out, vc, grid, depth_grid, track, wheelset, solver,
+                  numerics)
     res.diagnostics["wear_position_reversals"] = reversals
     if envelope:
         # a contact point at rest (the running maximum) is no fold: only
@@ -303,4 +305,55 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver):
         lo, hi = bridged_gaps(x_contact, max_gap)
         res.diagnostics["bridged_rail_steps"] = int(round(
             float(np.sum(hi - lo)) / (S.speed * S.dt)))
+    return res
+
+
+def _wear_grid(track, numerics):
+    """The rail positions the wear is put on (the evaluated bays)."""
+    x_start, x_end = evaluation_window(track, numerics)
+    n_grid = int(round((x_end - x_start) / numerics.wear_dx))
+    return x_start + numerics.wear_dx * np.arange(n_grid)
+
+
+def _result(S, out, vc, grid, depth_grid, track, wheelset, solver, numerics):
+    N, F, gam, a, b, zw, w_r, us, r, r1, r2, kx = out
+    return PassageResult(
+        time=S.dt * np.arange(S.x.size), x=S.x, normal_force=N,
+        creep_force=F, creepage=gam, a=a, b=b, contact_speed=vc,
+        wheel_displacement=zw, rail_displacement=w_r,
+        rail_surface_velocity=us, roughness=r,
+        frictional_power=S.speed * F * gam, wear_x=grid,
+        wear_depth=depth_grid, speed=S.speed, track=track,
+        wheelset=wheelset, solver=solver, numerics=numerics)
+
+
+def _finish_compiled(S, out, track, wheelset, contact, wear, numerics,
+                     solver):
+    """:func:`_finish` by the paper's rules, the wear centres and their
+    averaged depth in one compiled pass (:mod:`railcorr.passage.finish`)."""
+    rows = out.T                       # (n, 12): a step's outputs together
+    if not rows.flags.c_contiguous:
+        rows = np.ascontiguousarray(rows)
+    model = numerics.wear_offset
+    if isinstance(model, str):
+        kind = fin.CARTER if model == "carter" else fin.NONE
+        factor = 0.0
+    else:
+        kind, factor = fin.FIXED, float(model)
+    q_table, off_table = wr._carter_table()
+    n = S.x.size
+    vc, x_wear, depth = np.empty(n), np.empty(n), np.empty(n)
+    fin.wear_centres(
+        rows, S.x, float(S.speed), float(wheelset.wheel_radius),
+        float(numerics.curvature_floor),
+        wear.coefficient / wear.rail_density * 2.0 / np.pi,
+        float(contact.friction), kind, factor, q_table, off_table,
+        bool(numerics.contact_shift), bool(numerics.contact_speed),
+        max(1, int(round(numerics.averaging_window / S.dt))), vc, x_wear,
+        depth)
+    grid = _wear_grid(track, numerics)
+    depth_grid, reversals = wr.deposit(x_wear, depth, grid)
+    res = _result(S, out, vc, grid, depth_grid, track, wheelset, solver,
+                  numerics)
+    res.diagnostics["wear_position_reversals"] = reversals
     return res
