@@ -86,7 +86,7 @@ def one_year(repeat=9):
     print(f"one year, passenger, 7 realisations (one batched loop), serial, "
           f"best of {repeat}:")
     print(f"  {'total (modes already built)':<38s}{t_serial:6.2f} s = "
-          f"{t_serial / one:4.1f} x one passage (target <= 3 x)")
+          f"{t_serial / one:5.2f} x one passage (target <= 3 x)")
     line("  kernel (the 7 rails' time loop)", loop)
     line("  per-profile set-up and wear", own - loop)
     line("  the rest (synthesis, spectra, ...)", t_serial - own)

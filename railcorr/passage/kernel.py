@@ -104,8 +104,7 @@ class _PatchRoughness(NamedTuple):
     geometry: the three tables are given at the steps, ``w`` = 1.
     One set of tables per profile: ``r[j]`` is profile ``j``'s, read with
     the weights of its grid, ``base[group[j]]`` and ``w[group[j]]`` (the
-    fast kernel runs all of them; the reference solver takes one:
-    ``r``, ``r1``, ``r2`` then 2-D, ``base`` 1-D, ``w`` 3-D).
+    fast kernel runs all of them; the reference solver one).
     """
 
     a_grid: np.ndarray   # (n_a,) semi-axes a, m
@@ -310,14 +309,17 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
 
 
 @_njit
-def _contact_inputs(i, a_prev, roughness, hertz, radius):
+def _contact_inputs(i, a_prev, p, roughness, hertz, radius):
     """Roughness under the patch and Hertz coefficients at step ``i``.
 
-    ``roughness`` (:class:`_PatchRoughness`) at the patch semi-axis
-    ``a_prev`` of the last step; ``hertz`` (:class:`_HertzTables`) at the
-    along-rail curvature ``1/R - r''``.
+    Profile ``p``'s tables of ``roughness`` (:class:`_PatchRoughness`) at
+    the patch semi-axis ``a_prev`` of the last step; ``hertz``
+    (:class:`_HertzTables`) at the along-rail curvature ``1/R - r''``.
+    (The tables are indexed, not sliced: a slice per step and profile
+    costs its reference counting.)
     """
-    S_a_grid, _, base, w, r_tab, r1_tab, r2_tab = roughness
+    S_a_grid, group, base_all, w_all, r_tab, r1_tab, r2_tab = roughness
+    g = group[p]
     k0, dk, tab_alpha, tab_beta = hertz[0], hertz[1], hertz[2], hertz[3]
     tab_ch, tab_c11, floor, c_r2 = hertz[4], hertz[5], hertz[6], hertz[7]
     ch_fixed = hertz[8]
@@ -334,16 +336,16 @@ def _contact_inputs(i, a_prev, roughness, hertz, radius):
         f = (a_prev - S_a_grid[j]) / (S_a_grid[j + 1] - S_a_grid[j])
         out = 0
     # the columns j and j + 1 at the wheel, each summed in node order
-    b = base[i]
+    b = base_all[g, i]
     v0 = v1 = s0 = s1 = c0 = c1 = 0.0
-    for l in range(w.shape[2]):
-        wv, ws, wc = w[0, i, l], w[1, i, l], w[2, i, l]
-        v0 += wv * r_tab[j, b + l]
-        v1 += wv * r_tab[j + 1, b + l]
-        s0 += ws * r1_tab[j, b + l]
-        s1 += ws * r1_tab[j + 1, b + l]
-        c0 += wc * r2_tab[j, b + l]
-        c1 += wc * r2_tab[j + 1, b + l]
+    for l in range(w_all.shape[3]):
+        wv, ws, wc = w_all[g, 0, i, l], w_all[g, 1, i, l], w_all[g, 2, i, l]
+        v0 += wv * r_tab[p, j, b + l]
+        v1 += wv * r_tab[p, j + 1, b + l]
+        s0 += ws * r1_tab[p, j, b + l]
+        s1 += ws * r1_tab[p, j + 1, b + l]
+        c0 += wc * r2_tab[p, j, b + l]
+        c1 += wc * r2_tab[p, j + 1, b + l]
     r = v0 * (1 - f) + v1 * f
     r1 = s0 * (1 - f) + s1 * f
     r2 = c0 * (1 - f) + c1 * f
@@ -396,7 +398,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     """
     x, dt, speed, dofs, nw, npsi, dnpsi, g_el = path
     elem, Gw, Gv, Gr = modes.elem, modes.Gw, modes.Gv, modes.Gr
-    a_grid, group, base_all, w_all, r_all, r1_all, r2_all = roughness
+    r_all = roughness.r
     radius, head = wheel.radius, wheel.head
     n0, f0, gamma0, vw0 = start.n0, start.f0, start.gamma0, start.vw0
     n_prof = r_all.shape[0]
@@ -427,14 +429,11 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     psi_res = np.full(n_prof, r_pw * n0 - head * r_pp * f0)
     w_r = start.w0 + (r_ww + g_el[0]) * n0 - head * r_wp * f0
     for j in range(n_prof):
-        g = group[j]
-        res = _contact_inputs(0, 0.0, (a_grid, group, base_all[g], w_all[g],
-                                       r_all[j], r1_all[j], r2_all[j]),
-                              hertz, radius)
+        res = _contact_inputs(0, 0.0, j, roughness, hertz, radius)
         r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
         zw[j] = w_r + (n0 / ch) ** (2.0 / 3.0) - r
         a_prev[j] = alpha * n0 ** (1.0 / 3.0)
-        _store(out[j], 0, n0, f0, gamma0, a_prev[j],
+        _store(out, j, 0, n0, f0, gamma0, a_prev[j],
                beta * n0 ** (1 / 3), zw[j], w_r, 0.0, r, r1, r2, kx)
     if n_steps > 1:   # outputs of the predicted state at step 1
         _advance(-1, 1, dofs, nw, npsi, head, modes, n_c, f_c, wz_re,
@@ -466,11 +465,8 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
         c_pw = g_pw - v_load * a_pw
         c_pf = -head * (g_pf - v_load * a_pp)
         for j in range(n_prof):
-            g = group[j]
-            res = _contact_inputs(i, a_prev[j], (a_grid, group, base_all[g],
-                                                 w_all[g], r_all[j],
-                                                 r1_all[j], r2_all[j]),
-                                  hertz, radius)
+            res = _contact_inputs(i, a_prev[j], j, roughness, hertz,
+                                  radius)
             r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
             counts[j, 1] += res[8]
             counts[j, 2] += res[9]
@@ -491,7 +487,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
             n_c[j] = nj
             f_c[j] = fj
             psi_res[j] = r_pw * nj - head * r_pp * fj
-            a_prev[j] = _end_of_step(out[j], i, nj, fj, gam, alpha, beta,
+            a_prev[j] = _end_of_step(out, j, i, nj, fj, gam, alpha, beta,
                                      zw[j], w_rj, head * psid, r, r1, r2, kx)
             counts[j, 0] += nj <= 0.0
             counts[j, 3] += not ok
@@ -657,33 +653,36 @@ def _free_row(dofs, shape, i, scale):
 
 
 @_njit
-def _end_of_step(out, i, n_c, f_c, gam, alpha, beta, zw, w_r, us, r, r1, r2,
-                 kx):
-    """Store step ``i`` and return the patch semi-axis for the next step."""
+def _end_of_step(out, p, i, n_c, f_c, gam, alpha, beta, zw, w_r, us, r, r1,
+                 r2, kx):
+    """Store profile ``p``'s step ``i`` and return the patch semi-axis for
+    the next step."""
     n13 = abs(n_c) ** (1.0 / 3.0)  # n_c < 0 only where tension is allowed
     a = alpha * n13
-    _store(out, i, n_c, f_c, gam, a, beta * n13, zw, w_r, us, r, r1, r2, kx)
+    _store(out, p, i, n_c, f_c, gam, a, beta * n13, zw, w_r, us, r, r1, r2,
+           kx)
     return a
 
 
 @_njit
-def _store(out, i, n_c, f_c, gam, a, b, zw, w_r, us, r, r1, r2, kx):
-    """Step ``i``'s outputs in ``out[i]``: a step's 12 values are adjacent
-    (one write stream per rail; 12 rows of a (12, n) array, one stream
-    each, made seven rails' stores cost a third of their contact work)."""
-    o = out[i]
-    o[0] = n_c
-    o[1] = f_c
-    o[2] = gam
-    o[3] = a
-    o[4] = b
-    o[5] = zw
-    o[6] = w_r
-    o[7] = us
-    o[8] = r
-    o[9] = r1
-    o[10] = r2
-    o[11] = kx
+def _store(out, p, i, n_c, f_c, gam, a, b, zw, w_r, us, r, r1, r2, kx):
+    """Profile ``p``'s step ``i`` in ``out[p, i]``: a step's 12 values are
+    adjacent (one write stream per rail; 12 rows of a (12, n) array, one
+    stream each, made seven rails' stores cost a third of their contact
+    work), written by index (a slice per step costs its reference
+    counting)."""
+    out[p, i, 0] = n_c
+    out[p, i, 1] = f_c
+    out[p, i, 2] = gam
+    out[p, i, 3] = a
+    out[p, i, 4] = b
+    out[p, i, 5] = zw
+    out[p, i, 6] = w_r
+    out[p, i, 7] = us
+    out[p, i, 8] = r
+    out[p, i, 9] = r1
+    out[p, i, 10] = r2
+    out[p, i, 11] = kx
 
 
 @_njit

@@ -28,13 +28,13 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
     keff = (K + (2.0 / dt) * C + (4.0 / dt**2) * M).tocsc()
     lu = spla.splu(keff)
     n_dof = model.n_dof
-    out = np.zeros((S.x.size, 12))         # a step's outputs side by side
+    out = np.zeros((1, S.x.size, 12))      # a step's outputs side by side
 
     # quasi-static start (as the fast solver), consistent acceleration
     u, v, vw0 = _quasi_static_start(S, model)
     a = spla.splu(M.tocsc()).solve(-(C @ v))
     roughness, hertz = S.patch_roughness(0), S.hertz_tables()
-    res = _contact_inputs(0, 0.0, roughness, hertz, S.radius)
+    res = _contact_inputs(0, 0.0, 0, roughness, hertz, S.radius)
     r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
     w_r = float(S.nw[0] @ u[S.dofs[0]]) + S.g_el[0] * S.n0
     zw = w_r + (S.n0 / ch) ** (2 / 3) - r
@@ -42,7 +42,7 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
     omega = S.speed * (1 + S.gamma0) / S.radius
     n_c, f_c = S.n0, S.f0
     a_prev = alpha * S.n0 ** (1 / 3)
-    _store(out, 0, n_c, f_c, S.gamma0, a_prev, beta * S.n0 ** (1 / 3), zw,
+    _store(out, 0, 0, n_c, f_c, S.gamma0, a_prev, beta * S.n0 ** (1 / 3), zw,
            w_r, 0.0, r, r1, r2, kx)
     lost = floored = outside = unconverged = 0
     rhs = np.zeros((n_dof, 3))
@@ -62,7 +62,7 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
         p_star = npsi @ ((2 / dt) * (us[dofs] - u[dofs]) - v[dofs])
         c_pw = (2 / dt) * (npsi @ un[dofs])
         c_pm = (2 / dt) * (npsi @ um[dofs])
-        res = _contact_inputs(i, a_prev, roughness, hertz, S.radius)
+        res = _contact_inputs(i, a_prev, 0, roughness, hertz, S.radius)
         r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
         floored += res[8]
         outside += res[9]
@@ -76,9 +76,10 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
         a_new = (4 / dt**2) * (u_new - u) - (4 / dt) * v - a
         v = v + 0.5 * dt * (a + a_new)
         u, a = u_new, a_new
-        a_prev = _end_of_step(out, i, n_c, f_c, gam, alpha, beta, zw, w_r,
+        a_prev = _end_of_step(out, 0, i, n_c, f_c, gam, alpha, beta, zw, w_r,
                               S.head * psid, r, r1, r2, kx)
         lost += n_c <= 0
         unconverged += not ok
-    return (out.T[None], np.array([[lost, floored, outside, unconverged]]),
+    return (out.transpose(0, 2, 1),
+            np.array([[lost, floored, outside, unconverged]]),
             {"dofs": n_dof})

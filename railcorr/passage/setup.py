@@ -73,18 +73,19 @@ class _Setup:
     def patch_roughness(self, j: int | None = None) -> _PatchRoughness:
         """The filtered-roughness tables, grouped for the kernel.
 
-        Every profile's (``j`` None: 3-D tables) or profile ``j``'s (2-D).
+        Every profile's (``j`` None) or profile ``j``'s alone (as one
+        profile of one grid).
         """
         if j is None:
             return _PatchRoughness(
                 a_grid=self.a_grid, group=self.patch_group,
                 base=self.patch_base, w=self.patch_w, r=self.r_tab,
                 r1=self.r1_tab, r2=self.r2_tab)
-        g = self.patch_group[j]
         return _PatchRoughness(
-            a_grid=self.a_grid, group=self.patch_group[j:j + 1],
-            base=self.patch_base[g], w=self.patch_w[g], r=self.r_tab[j],
-            r1=self.r1_tab[j], r2=self.r2_tab[j])
+            a_grid=self.a_grid, group=np.zeros(1, dtype=np.intp),
+            base=self.patch_base[self.patch_group[j:j + 1]],
+            w=self.patch_w[self.patch_group[j:j + 1]], r=self.r_tab[j:j + 1],
+            r1=self.r1_tab[j:j + 1], r2=self.r2_tab[j:j + 1])
 
     def tables_at_steps(self):
         """The filtered roughness, slope and curvature at the wheel, each
