@@ -407,7 +407,8 @@ def _shared_grids(profiles):
     groups = []
     for j, profile in enumerate(profiles):
         for who in groups:
-            if np.array_equal(profiles[who[0]].x, profile.x):
+            first = profiles[who[0]].x
+            if first is profile.x or np.array_equal(first, profile.x):
                 who.append(j)
                 break
         else:
