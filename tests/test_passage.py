@@ -260,6 +260,35 @@ def test_truncated_basis_keeps_the_rail_surface_velocity():
     assert np.abs(bands(runs[1]) - bands(runs[0])).max() < 0.25
 
 
+def test_single_precision_states_keep_the_wear_spectrum():
+    """The mode states in single precision (the default on a truncated
+    basis) against double: the wear within 0.002 dB per band, 10-100 mm
+    (measured 1.4e-4 dB), and the normal force within 1 N rms of its 7 kN
+    dynamic part (measured 0.2 N).  It is single precision: the forces
+    differ (double is no copy of it)."""
+    prof = _rough(TRACK)
+    runs = {p: passage.simulate(TRACK, WHEEL, prof, numerics=dataclasses.replace(
+        SHORT, mode_precision=p)) for p in ("single", "double")}
+    s = {p: passage.wear_spectrum([r], lambda_min_m=0.010, lambda_max_m=0.1)
+         for p, r in runs.items()}
+    assert np.abs(s["single"] - s["double"]).max() < 0.002
+    sel = _in_window(runs["double"])
+    dn = (runs["single"].normal_force - runs["double"].normal_force)[sel]
+    assert 0.0 < np.sqrt(np.mean(dn ** 2)) < 1.0
+    assert runs["double"].normal_force[sel].std() > 5000.0
+    # the default is single on a truncated basis, double on every mode
+    assert SHORT.precision == "single"
+    every = dataclasses.replace(SHORT, f_max_hz=passage.EVERY_MODE)
+    assert every.precision == "double"
+    assert dataclasses.replace(every, mode_precision="single").precision \
+        == "single"
+
+
+def test_mode_precision_refuses_other_values():
+    with pytest.raises(ValueError, match="Numerics.mode_precision.*'half'"):
+        passage.Numerics(mode_precision="half")
+
+
 @pytest.mark.parametrize("options", [
     {}, dict(wear_offset="none", contact_shift=False),
     dict(wear_offset=-0.3, contact_speed=False, averaging_window=1e-5)])

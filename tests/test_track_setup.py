@@ -72,12 +72,15 @@ def test_refined_modes_are_the_dense_ones(track):
 @pytest.mark.parametrize("track", [TRACK, IRREGULAR],
                          ids=["regular", "irregular"])
 def test_refined_passage_wear_is_the_dense_one(track):
-    """Wear spectra per band: the gate 0.1 dB; measured 1e-8 dB."""
+    """Wear spectra per band: the gate 0.1 dB; measured 1e-8 dB (with the
+    mode states in double: in single each basis rounds its own way, 5e-4
+    dB apart)."""
     prof = rough.synthesize(rough.initial_spectrum(), length_m=track.length,
                             seed=3)
     runs = [passage.simulate(track, params.ICM3_PASSENGER, prof,
-                             numerics=passage.Numerics(evaluated_bays=4,
-                                                       eigen_method=m))
+                             numerics=passage.Numerics(
+                                 evaluated_bays=4, eigen_method=m,
+                                 mode_precision="double"))
             for m in ("dense", "refined")]
     a, b = runs
     levels = [np.asarray(rough.band_levels(r.wear_x - r.wear_x[0],
@@ -143,7 +146,8 @@ def test_refined_modes_on_the_remedies_tracks(name):
 
 @pytest.mark.parametrize("name", ["pad 100 MN/m", "rail loss factor 0.2"])
 def test_refined_passage_wear_on_the_remedies_tracks(name):
-    """Wear per band on the softest pad and the damped rail: gate 0.1 dB."""
+    """Wear per band on the softest pad and the damped rail: gate 0.1 dB
+    (the mode states in double, as above)."""
     track = VARIANTS[name]
     prof = rough.synthesize(rough.initial_spectrum(), length_m=track.length,
                             seed=5)
@@ -151,8 +155,9 @@ def test_refined_passage_wear_on_the_remedies_tracks(name):
         r.wear_x - r.wear_x[0], r.wear_depth, lambda_min_m=0.010,
         lambda_max_m=0.100)) for r in (
             passage.simulate(track, params.ICM3_PASSENGER, prof,
-                             numerics=passage.Numerics(evaluated_bays=2,
-                                                       eigen_method=m))
+                             numerics=passage.Numerics(
+                                 evaluated_bays=2, eigen_method=m,
+                                 mode_precision="double"))
             for m in ("dense", "refined"))]
     assert np.abs(levels[0] - levels[1]).max() < 1e-6
 

@@ -125,9 +125,11 @@ def _kernel_inputs(S: _Setup, track: Track, numerics: Numerics):
                      nw=S.nw, npsi=S.npsi, dnpsi=S.dnpsi, g_el=S.g_el)
         R_re, R_im, L_re, L_im = _mode_rows(
             (track, f_max, numerics.eigen_method), cm)
+        # the state's precision (docs/model.md §9.3)
+        real = np.float32 if numerics.precision == "single" else np.float64
         modes = _TrackModes(
-            e_re=np.ascontiguousarray(e.real),
-            e_im=np.ascontiguousarray(e.imag),
+            e_re=np.ascontiguousarray(e.real, dtype=real),
+            e_im=np.ascontiguousarray(e.imag, dtype=real),
             g_re=np.ascontiguousarray(g.real),
             g_im=np.ascontiguousarray(g.imag),
             lam_re=np.ascontiguousarray(cm.lam.real),

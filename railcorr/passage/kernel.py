@@ -65,10 +65,15 @@ class _TrackModes(NamedTuple):
     only the displacement rows are read.  Where the input rows are the
     output rows (refined modes, scaled so), ``L_re is R_re``: every row is
     read once per step.
+
+    The profiles' states are kept in the precision of ``e_re`` (single:
+    the mode loop runs twice as many modes per vector instruction; the
+    shared rows, the outputs' sums over the blocks and everything else in
+    double; docs/model.md §9.3).
     """
 
-    e_re: np.ndarray     # (k,) exp(lam dt), the step's state transition
-    e_im: np.ndarray
+    e_re: np.ndarray     # (k,) exp(lam dt), the step's state transition,
+    e_im: np.ndarray     # float32 or float64: the precision of the state
     g_re: np.ndarray     # (k,) input weight: weight (exp(lam dt) G1 + G0 - G1)
     g_im: np.ndarray
     lam_re: np.ndarray   # (k,) eigenvalues, 1/s
@@ -360,7 +365,7 @@ def _contact_inputs(i, a_prev, p, roughness, hertz, radius):
     return r, r1, r2, kx, alpha, beta, ch, c11, floored, out
 
 
-#: Modes per block of the mode loop: the block's shared rows (8 x 384
+#: Modes per block of the mode loop: the block's shared rows (9 x 384
 #: values) stay in the L1 cache while every profile's states stream past
 #: them.  Each block costs every profile two horizontal sums and a loop
 #: set-up, which at 128 modes a block were a tenth of a batch's time loop:
@@ -399,8 +404,10 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     n_prof = r_all.shape[0]
     n_steps = x.shape[0]
     k = modes.e_re.shape[0]
-    wz_re = np.empty((n_prof, k))            # state predicted for the step
-    wz_im = np.empty((n_prof, k))
+    # the state predicted for the step, in the precision of the modes'
+    # transition (modes.e_re: float32 or float64, docs/model.md §9.3)
+    wz_re = np.empty((n_prof, k), modes.e_re.dtype)
+    wz_im = np.empty((n_prof, k), modes.e_re.dtype)
     for j in range(n_prof):
         wz_re[j] = start.wz_re
         wz_im[j] = start.wz_im
@@ -414,7 +421,7 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     a_prev = np.empty(n_prof)
     rw_z = np.zeros(n_prof)                  # modal outputs at the wheel
     rv_z = np.zeros(n_prof)
-    scratch = np.empty((8, _BLOCK))          # a block's shared rows
+    scratch = np.zeros((9, _BLOCK), modes.e_re.dtype)  # a block's rows
     counts[:, :] = 0
 
     # ---- start: the static load and creep at x[0], the same on every rail
@@ -553,6 +560,10 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
     for j in range(n_prof):
         rw_z[j] = 0.0
         rv_z[j] = 0.0
+    # the profiles' forces and sums in the state's precision (a store in a
+    # typed row casts; a float64 operand would make the loop float64)
+    cast = scratch[8]
+    zero = e_re[0] - e_re[0]
     for q0 in range(0, k, b):
         q1 = min(q0 + b, k)
         nb = q1 - q0
@@ -592,8 +603,8 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
         for j in range(n_prof):
             zr_j = wz_re[j, q0:q1]
             zi_j = wz_im[j, q0:q1]
-            sw = 0.0
-            sv = 0.0
+            sw = zero
+            sv = zero
             if i < 0:   # the start: outputs of the given state only
                 for t in range(nb):
                     sw += cw_re[t] * zr_j[t] - cw_im[t] * zi_j[t]
@@ -601,8 +612,10 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
                 rw_z[j] += sw
                 rv_z[j] += sv
                 continue
-            nj = n_c[j]
-            fj = f_c[j]
+            cast[0] = n_c[j]
+            cast[1] = f_c[j]
+            nj = cast[0]
+            fj = cast[1]
             for t in range(nb):
                 zr = zr_j[t]
                 zi = zi_j[t]

@@ -24,6 +24,9 @@ from railcorr.params import (CONTACT, Contact, Track, Wheelset, kmh,
 #: The contact geometries of :attr:`Numerics.contact_geometry`.
 CONTACT_GEOMETRIES = ("linearised", "envelope")
 
+#: The precisions of :attr:`Numerics.mode_precision`.
+MODE_PRECISIONS = ("single", "double")
+
 #: ``Numerics(f_max_hz=EVERY_MODE)``: the fast solver on every mode of the
 #: track, the basis of the case study's committed results (their parameter
 #: records say ``"f_max_hz": null``); the default basis (16 kHz) is within
@@ -156,6 +159,17 @@ class Numerics:
         rail gets no wear; ``bridged_rail_steps`` counts it).  Needs
         ``contact_shift`` on.  Left out of parameter records at its
         default, so that the caches made before it keep their hashes.
+    mode_precision : {"single", "double"} or None
+        The precision of the fast solver's complex-mode states (the
+        profiles' part of the time loop; the shared rows, the contact, the
+        wheel and the outputs stay in double).  Default ``None``: single on
+        a truncated basis, double on every mode (:data:`EVERY_MODE`, the
+        case study's reference basis, exactly as its committed results
+        were computed), see :attr:`precision`.  Single precision moves a
+        passage's wear spectrum by about 1e-4 dB per band (the normal
+        force by 0.1 N rms of 5 kN dynamic; docs/model.md §9.3) and takes
+        a quarter off each rail's time loop in a batch.  Left out of
+        parameter records at its default.
     """
 
     dt: float = 1e-5
@@ -187,6 +201,8 @@ class Numerics:
                               metadata={"omit_default": True})
     contact_geometry: str = field(default="linearised",
                                   metadata={"omit_default": True})
+    mode_precision: str | None = field(default=None,
+                                       metadata={"omit_default": True})
 
     def __post_init__(self):
         def put(name, value):
@@ -229,12 +245,26 @@ class Numerics:
         wr.wear_offset(self.wear_offset, np.zeros(1), np.zeros(1), np.ones(1), 1.0)
         checks.choice("Numerics.contact_geometry", self.contact_geometry,
                       CONTACT_GEOMETRIES)
+        if self.mode_precision is not None:
+            checks.choice("Numerics.mode_precision (None: single on a "
+                          "truncated basis, double on every mode)",
+                          self.mode_precision, MODE_PRECISIONS)
         if self.contact_geometry == "envelope" and not self.contact_shift:
             raise ValueError(
                 "Numerics.contact_shift = False with contact_geometry = "
                 "'envelope': the envelope puts the patch and the wear at the "
                 "contact point by construction; allowed: contact_shift = "
                 "True, or contact_geometry = 'linearised'")
+
+
+    @property
+    def precision(self) -> str:
+        """The precision of the fast solver's mode states: ``mode_precision``,
+        or (None) "single" on a truncated basis and "double" on every mode
+        (:data:`EVERY_MODE`, the case study's reference basis)."""
+        if self.mode_precision is not None:
+            return self.mode_precision
+        return "double" if self.f_max_hz is None else "single"
 
 
 def evaluation_window(track: Track, numerics: Numerics = Numerics()):
