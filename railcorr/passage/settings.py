@@ -167,9 +167,10 @@ class Numerics:
         case study's reference basis, exactly as its committed results
         were computed), see :attr:`precision`.  Single precision moves a
         passage's wear spectrum by about 1e-4 dB per band (the normal
-        force by 0.1 N rms of 5 kN dynamic; docs/model.md §9.3) and takes
-        a quarter off each rail's time loop in a batch.  Left out of
-        parameter records at its default.
+        force by 0.2 N rms of 7 kN dynamic; docs/model.md §9.3) and takes
+        a growth step's seven rails from 0.33 to 0.25-0.26 s (their states
+        then fit the L1 cache).  Left out of parameter records at its
+        default.
     """
 
     dt: float = 1e-5
