@@ -245,7 +245,7 @@ def _creep(g, n, n23, kc_unit, mu):
 
 
 @_njit
-def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
+def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23, kc_unit, mu,
                    n_guess, f_guess, lin_load, tension):
     """Normal and creep force at the end of a step (2x2 Newton).
 
@@ -258,10 +258,10 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
     ``c_n`` being the sum of the wheel's and the track's instantaneous
     flexibilities; ``N(d)`` is :func:`_normal_law` (Hertz, or linearised
     with ``lin_load`` > 0; floored at zero unless ``tension``).  Damped
-    Newton from the previous step's state, with backtracking; returns
-    ``(N, F, converged)``.
+    Newton from the previous step's state, with backtracking; ``k23 =
+    k_h^(2/3)`` (made once a passage where ``k_h`` is fixed).  Returns
+    ``(N, F, converged, |N|^(2/3))``.
     """
-    k23 = k_h ** (2.0 / 3.0)
     d = _approach(n_guess, k_h, lin_load, tension)
     f = f_guess
     # fixed residual scales: approach and the friction limit of the last step
@@ -276,7 +276,7 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
         r2 = f - fs
         err = abs(r1) / scale_d + abs(r2) / scale_f
         if err < 1e-12:
-            return n, f, True
+            return n, f, True, n23
         j11 = 1.0 + c_n * dn
         j12 = c_nf
         j21 = -(fg * c_gn + fn) * dn
@@ -302,10 +302,10 @@ def _solve_contact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, kc_unit, mu,
             t *= 0.5
         d = d_new
         f = f_new
-    n, _, _ = _normal_law(d, k_h, k23, lin_load, tension)
+    n, _, n23 = _normal_law(d, k_h, k23, lin_load, tension)
     if n == 0.0 or (n < 0.0 and tension == 0.0):
-        return 0.0, 0.0, True
-    return n, f, False
+        return 0.0, 0.0, True, 0.0
+    return n, f, False, n23
 
 
 @_njit
@@ -423,6 +423,8 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
     rv_z = np.zeros(n_prof)
     scratch = np.zeros((9, _BLOCK), modes.e_re.dtype)  # a block's rows
     counts[:, :] = 0
+    # C_H^(2/3) of the normal law, once a passage where C_H is held fixed
+    k23_fixed = hertz.ch_fixed ** (2.0 / 3.0) if hertz.ch_fixed > 0.0 else 0.0
 
     # ---- start: the static load and creep at x[0], the same on every rail
     r_ww, r_wp, r_pw, r_pp, _, _ = _residual(0, elem, Gr, nw, npsi, dnpsi)
@@ -475,20 +477,23 @@ def _fast_loop(path, modes, roughness, hertz, wheel, start, out, counts):
                 p_star=rv_z[j] - psi_res[j] / dt, c_pw=c_pw, c_pf=c_pf)
             # the Newton solve starts from the forces extrapolated linearly
             # from the last two steps
-            nj, fj, zw[j], vw[j], omega[j], gam, w_rj, psid, ok = _wheel_step(
+            k23 = k23_fixed if k23_fixed > 0.0 else ch ** (2.0 / 3.0)
+            (nj, fj, zw[j], vw[j], omega[j], gam, w_rj, psid, ok,
+             n23) = _wheel_step(
                 dt, speed, zw[j], vw[j], omega[j], n_c[j], f_c[j],
                 2.0 * n_c[j] - n_c2[j], 2.0 * f_c[j] - f_c2[j], rail.w_star,
                 rail.c_ww, rail.c_wf, rail.p_star, rail.c_pw, rail.c_pf, r,
                 ch, alpha, beta, c11, wheel.shear_modulus,
                 wheel.mu, wheel.p0, wheel.torque, wheel.mass, wheel.inertia,
-                radius, head, hertz.lin_load, hertz.tension)
+                radius, head, hertz.lin_load, hertz.tension, k23)
             n_c2[j] = n_c[j]
             f_c2[j] = f_c[j]
             n_c[j] = nj
             f_c[j] = fj
             psi_res[j] = r_pw * nj - head * r_pp * fj
-            a_prev[j] = _end_of_step(out, j, i, nj, fj, gam, alpha, beta,
-                                     zw[j], w_rj, head * psid, r, r1, r2, kx)
+            a_prev[j] = _end_of_step(out, j, i, nj, fj, n23, gam, alpha,
+                                     beta, zw[j], w_rj, head * psid, r, r1,
+                                     r2, kx)
             counts[j, 0] += nj <= 0.0
             counts[j, 3] += not ok
         if i + 1 < n_steps:
@@ -653,11 +658,12 @@ def _free_row(dofs, shape, i, scale):
 
 
 @_njit
-def _end_of_step(out, p, i, n_c, f_c, gam, alpha, beta, zw, w_r, us, r, r1,
-                 r2, kx):
+def _end_of_step(out, p, i, n_c, f_c, n23, gam, alpha, beta, zw, w_r, us, r,
+                 r1, r2, kx):
     """Store profile ``p``'s step ``i`` and return the patch semi-axis for
-    the next step."""
-    n13 = abs(n_c) ** (1.0 / 3.0)  # n_c < 0 only where tension is allowed
+    the next step (``n23 = |N|^(2/3)`` from the contact solve: the square
+    root, not a power, gives ``|N|^(1/3)``)."""
+    n13 = math.sqrt(n23)
     a = alpha * n13
     _store(out, p, i, n_c, f_c, gam, a, beta * n13, zw, w_r, us, r, r1, r2,
            kx)
@@ -689,7 +695,7 @@ def _store(out, p, i, n_c, f_c, gam, a, b, zw, w_r, us, r, r1, r2, kx):
 def _wheel_step(dt, speed, zw, vw, omega, n_prev, f_prev, n_guess, f_guess,
                 w_star, c_ww, c_wf, p_star, c_pw, c_pf, r, ch, alpha, beta,
                 c11, shear_mod, mu, p0, torque, mass, inertia, radius, head,
-                lin_load, tension):
+                lin_load, tension, k23):
     """Advance the wheel and solve the contact at the end of one step.
 
     Rail at the end of the step: ``w = w_star + c_ww N + c_wf F`` and
@@ -711,13 +717,13 @@ def _wheel_step(dt, speed, zw, vw, omega, n_prev, f_prev, n_guess, f_guess,
     c_g = (radius * c_om - head * c_pf) / speed
     c_gn = head * c_pw / speed
     kc_unit = shear_mod * alpha * beta * c11
-    n_c, f_c, ok = _solve_contact(d0, cz + c_ww, c_wf, gam0, c_g, c_gn, ch,
-                                  kc_unit, mu, n_guess, f_guess, lin_load,
-                                  tension)
+    n_c, f_c, ok, n23 = _solve_contact(d0, cz + c_ww, c_wf, gam0, c_g, c_gn,
+                                       ch, k23, kc_unit, mu, n_guess, f_guess,
+                                       lin_load, tension)
     zw_new = z_star - cz * n_c
     vw_new = vw + dt / (2.0 * mass) * (2.0 * p0 - n_prev - n_c)
     om_new = om_star - c_om * f_c
     w_r = w_star + c_ww * n_c + c_wf * f_c
     psid = p_star + c_pw * n_c + c_pf * f_c
     gam = (radius * om_new - speed + head * psid) / speed
-    return n_c, f_c, zw_new, vw_new, om_new, gam, w_r, psid, ok
+    return n_c, f_c, zw_new, vw_new, om_new, gam, w_r, psid, ok, n23

@@ -66,18 +66,18 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
         r, r1, r2, kx, alpha, beta, ch, c11 = res[:8]
         floored += res[8]
         outside += res[9]
-        n_c, f_c, zw, vw, omega, gam, w_r, psid, ok = _wheel_step(
+        n_c, f_c, zw, vw, omega, gam, w_r, psid, ok, n23 = _wheel_step(
             dt, S.speed, zw, vw, omega, n_c, f_c, n_c, f_c, w_star,
             c_ww + S.g_el[i], -S.head * c_wm, p_star, c_pw, -S.head * c_pm,
             r, ch, alpha, beta,
             c11, S.shear_modulus, S.mu, S.p0, S.torque, S.mass, S.inertia,
-            S.radius, S.head, hertz.lin_load, hertz.tension)
+            S.radius, S.head, hertz.lin_load, hertz.tension, ch ** (2 / 3))
         u_new = us + un * n_c - S.head * um * f_c
         a_new = (4 / dt**2) * (u_new - u) - (4 / dt) * v - a
         v = v + 0.5 * dt * (a + a_new)
         u, a = u_new, a_new
-        a_prev = _end_of_step(out, 0, i, n_c, f_c, gam, alpha, beta, zw, w_r,
-                              S.head * psid, r, r1, r2, kx)
+        a_prev = _end_of_step(out, 0, i, n_c, f_c, n23, gam, alpha, beta, zw,
+                              w_r, S.head * psid, r, r1, r2, kx)
         lost += n_c <= 0
         unconverged += not ok
     return (out.transpose(0, 2, 1),
