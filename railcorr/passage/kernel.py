@@ -568,7 +568,8 @@ def _advance(i, i_next, dofs, nw, npsi, head, modes, n_c, f_c, wz_re, wz_im,
     # the profiles' forces and sums in the state's precision (a store in a
     # typed row casts; a float64 operand would make the loop float64)
     cast = scratch[8]
-    zero = e_re[0] - e_re[0]
+    cast[2] = 0.0
+    zero = cast[2]      # (from the row: e_re[0] is out of range with no mode)
     for q0 in range(0, k, b):
         q1 = min(q0 + b, k)
         nb = q1 - q0
