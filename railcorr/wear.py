@@ -47,7 +47,7 @@ import functools
 
 import numpy as np
 
-__all__ = ["depth_rate", "depth_rate_linearised", "carter_power_centroid",
+__all__ = ["depth_rate", "depth_scale", "depth_rate_linearised", "carter_power_centroid",
            "traction_ratio", "wear_offset", "moving_mean", "deposit", "spread",
            "spread_transfer", "resistance_factor", "AVERAGING_WINDOW",
            "SPREADINGS"]
@@ -86,10 +86,15 @@ def depth_rate(speed, creep_force, creepage, b, contact_speed, wear):
     vc = np.asarray(contact_speed, dtype=float)
     power = speed * F * g  # frictional power P_f, W (>= 0: F and g agree)
     out = np.zeros(np.broadcast(F, g, b, vc).shape)
-    scale = wear.coefficient / wear.rail_density * 2.0 / np.pi
-    np.divide(scale * power, b * vc, out=out, where=np.broadcast_to(
-        b > 0, out.shape))
+    np.divide(depth_scale(wear) * power, b * vc, out=out,
+              where=np.broadcast_to(b > 0, out.shape))
     return out
+
+
+def depth_scale(wear):
+    """``(Cw / rho) * 2 / pi``, the factor of :func:`depth_rate`'s Eq. (8)
+    once ``a`` has cancelled, m^2 / N (per frictional power over ``b v_c``)."""
+    return wear.coefficient / wear.rail_density * 2.0 / np.pi
 
 
 def depth_rate_linearised(speed, creep_force, creepage, b, contact_speed,

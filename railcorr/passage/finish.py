@@ -66,7 +66,7 @@ def wear_centres(out, x, speed, radius, floor, scale, friction, offset_kind,
     speed, radius, floor : float
         ``v`` (m/s), wheel radius (m), floor of ``1 - R r''`` (-).
     scale : float
-        ``Cw / rho * 2 / pi`` (:func:`railcorr.wear.depth_rate`).
+        :func:`railcorr.wear.depth_scale`.
     friction : float
     offset_kind, offset_factor : int, float
         :data:`CARTER` (with ``q_table``, ``off_table``, the uniform table
@@ -100,6 +100,10 @@ def wear_centres(out, x, speed, radius, floor, scale, friction, offset_kind,
         elif offset_kind == FIXED:
             xc += offset_factor * a
         x_wear[i] = xc
+    if n_avg == 1:
+        for i in range(n):
+            depth[i] = raw[i]
+        return
     # the centred moving mean, windows cut at the ends
     lo_half = (n_avg - 1) // 2
     hi_half = n_avg - 1 - lo_half
@@ -107,10 +111,6 @@ def wear_centres(out, x, speed, radius, floor, scale, friction, offset_kind,
     csum[0] = 0.0
     for i in range(n):
         csum[i + 1] = csum[i] + raw[i]
-    if n_avg == 1:
-        for i in range(n):
-            depth[i] = raw[i]
-        return
     for i in range(n):
         lo = max(i - lo_half, 0)
         hi = min(i + hi_half + 1, n)

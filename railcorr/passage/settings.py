@@ -257,7 +257,6 @@ class Numerics:
                 "contact point by construction; allowed: contact_shift = "
                 "True, or contact_geometry = 'linearised'")
 
-
     @property
     def precision(self) -> str:
         """The precision of the fast solver's mode states: ``mode_precision``,

@@ -281,7 +281,7 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver,
     max_gap = BRIDGE_JUMP_STEPS * S.speed * S.dt if envelope else None
     if numerics.wear_spreading == "centre":
         # the paper: the 0.2 ms mean, put at the wear centre
-        n_avg = max(1, int(round(numerics.averaging_window / S.dt)))
+        n_avg = _averaging_steps(numerics, S.dt)
         x_wear = x_contact + wr.wear_offset(numerics.wear_offset, a, F, N,
                                             contact.friction)
         depth_grid, reversals = wr.deposit(x_wear, wr.moving_mean(
@@ -306,6 +306,11 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver,
         res.diagnostics["bridged_rail_steps"] = int(round(
             float(np.sum(hi - lo)) / (S.speed * S.dt)))
     return res
+
+
+def _averaging_steps(numerics, dt):
+    """Steps of the paper's mean before the wear centre (0.2 ms), >= 1."""
+    return max(1, int(round(numerics.averaging_window / dt)))
 
 
 def _wear_grid(track, numerics):
@@ -346,11 +351,9 @@ def _finish_compiled(S, out, track, wheelset, contact, wear, numerics,
     fin.wear_centres(
         rows, S.x, float(S.speed), float(wheelset.wheel_radius),
         float(numerics.curvature_floor),
-        wear.coefficient / wear.rail_density * 2.0 / np.pi,
-        float(contact.friction), kind, factor, q_table, off_table,
+        wr.depth_scale(wear), float(contact.friction), kind, factor, q_table, off_table,
         bool(numerics.contact_shift), bool(numerics.contact_speed),
-        max(1, int(round(numerics.averaging_window / S.dt))), vc, x_wear,
-        depth)
+        _averaging_steps(numerics, S.dt), vc, x_wear, depth)
     grid = _wear_grid(track, numerics)
     depth_grid, reversals = wr.deposit(x_wear, depth, grid)
     res = _result(S, out, vc, grid, depth_grid, track, wheelset, solver,
