@@ -19,7 +19,8 @@ passage; peak memory < 1 GB per worker.  Wall-clock, one run each (a new
 track is set up once); the ratios are measured in the same run, and the
 load average is printed with them (the machine is shared).  Peak memory:
 numpy's allocations during each set-up (tracemalloc) and the process's peak
-resident set (``VmHWM``, whole run).  ``--remedies``: every distinct track
+resident set (``VmHWM``, whole run; the caches are emptied after each
+case, a new track each).  ``--remedies``: every distinct track
 of the remedies' catalogue (``railcorr.remedies.catalogue``, 50 bays),
 undamped and damped modes by each method, and their total.
 """
@@ -40,7 +41,8 @@ from railcorr import params, passage, remedies
 from railcorr import roughness as rough
 from railcorr import track as trk
 from railcorr.passage import modes as pm
-from railcorr.passage.setup import _prepare, _quasi_static_start
+from railcorr.passage.setup import (_prepare, _quasi_static_start,
+                                    _static_lu_cached)
 
 TARGET_S = 2.0
 TARGET_GB = 1.0
@@ -114,11 +116,20 @@ def setup_split(n_bays, irregular, method):
     tracemalloc.stop()
     _, t_pass = _timed(lambda: passage.simulate(
         tr, params.ICM3_PASSENGER, prof, numerics=numerics))
+    _forget()
     return dict(fe=t_fe, undamped=t_und, damped=damped.seconds,
                 residual=residual.seconds,
                 other=t_cm - damped.seconds, tables=t_tab - residual.seconds,
                 total=t_fe + t_und + t_cm + t_tab, passage=t_pass,
                 peak_gb=peak, method=cm.method, n_dof=model.n_dof, load=load)
+
+
+def _forget():
+    """Empty the caches of the tracks set up: each case is a new track, so
+    the process's peak is that of one track at a time (as in a worker)."""
+    for cached in (pm._modes, pm._truncated, pm._complex_modes, trk.build,
+                   _static_lu_cached):
+        cached.cache_clear()
 
 
 def remedies_line():
@@ -129,13 +140,13 @@ def remedies_line():
     tracks = list(dict.fromkeys(v.track for vs in cat.values() for v in vs))
     out = {}
     for method in ("refined", "dense"):
-        pm._modes.cache_clear()
-        pm._complex_modes.cache_clear()
+        _forget()
         t, how = 0.0, []
         for tr in tracks:
-            _, dt = _timed(lambda: pm.complex_modes(tr, math.inf, method))
+            cm, dt = _timed(lambda: pm.complex_modes(tr, math.inf, method))
             t += dt
-            how.append(pm.complex_modes(tr, math.inf, method).method)
+            how.append(cm.method)
+            _forget()
         out[method] = (t, how)
     return len(tracks), out
 

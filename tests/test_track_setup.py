@@ -239,3 +239,18 @@ def test_symmetric_band_solve_is_the_sparse_solve():
         x = eigen._solve_symmetric(*bd.upper, bd.reach, lam, b, W)
         ref = spla.spsolve(T, b)
         assert np.linalg.norm(x - ref) < 1e-10 * np.linalg.norm(ref)
+
+
+@pytest.mark.parametrize("track", [TRACK, IRREGULAR],
+                         ids=["regular", "irregular"])
+def test_refined_modes_do_not_depend_on_the_threads(monkeypatch, track):
+    """The Ritz windows and the first iteration of the starts run on
+    threads (eigen._map), each part on its own: one thread and three
+    (other blocks of columns) give the same modes, bit for bit."""
+    out = []
+    for threads in (1, 3):
+        monkeypatch.setattr(eigen, "THREADS", threads)
+        out.append(eigen.refined_modes(*_refine(track)))
+    (lam1, X1, real1), (lam3, X3, real3) = out
+    assert np.array_equal(lam1, lam3) and np.array_equal(real1, real3)
+    assert np.array_equal(X1, X3)

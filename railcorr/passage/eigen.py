@@ -26,7 +26,10 @@ first-order eigenproblem of all modes (``scipy.linalg.eig`` of a
    complex one, a real one once), and the modal expansion complete
    (``sum_q v_q w_q^T b = b`` for a random ``b``).
 
-Any failed check returns ``None``, and the caller solves the dense problem
+The windows, and the first round of the iteration (every start on its
+own), are independent and run on the process's cores (:data:`THREADS`,
+:func:`_map`); the restarts build on each other and run in turn.  Any
+failed check returns ``None``, and the caller solves the dense problem
 instead.  Cost O(n b^2) per iteration and mode (``b`` the half-bandwidth):
 O(n^2 b^2) in all.  docs/model.md Sect. 9.1.1 has the measured split.
 
@@ -45,13 +48,17 @@ References
 
 from __future__ import annotations
 
+import concurrent.futures as cf
+import os
+
 import numpy as np
 
 from railcorr import _banded, _blas
 
 try:
     import numba
-    _njit = numba.njit(cache=True)
+    # nogil: the independent parts run on threads (:func:`_map`)
+    _njit = numba.njit(cache=True, nogil=True)
 except ImportError:  # pragma: no cover - runs interpreted without numba
     def _njit(f):
         return f
@@ -64,6 +71,10 @@ WINDOW, CORE = 64, 32
 RESIDUAL_TOL = 1e-11
 #: Most Rayleigh quotient iterations per mode.
 MAX_ITER = 8
+#: Threads for the independent parts (the Ritz windows, the first iteration
+#: of every start); None: the cores this process may run on, at most 4.
+#: Each part is computed alone, so the result does not depend on it.
+THREADS = None
 
 
 def _full_band(A, kl):
@@ -160,8 +171,10 @@ def _solve_symmetric(Ku, Cu, Mu, reach, lam, b, W):
     :func:`railcorr._banded.upper_band` in ``Ku, Cu, Mu``; row ``i`` reaches
     ``reach[i]`` right of the diagonal during the elimination, so the
     structural zeros beyond are skipped).  ``W`` (n, kl + 1) complex is
-    work space.  Not pivoted, so not backward stable in general: the caller
-    checks every iterate by its residual (:func:`_rqi`).
+    work space; it ends holding ``1 / D`` in column 0 and ``L^T`` right of
+    it (one complex division a row).  Not pivoted, so not backward stable
+    in general: the caller checks every iterate by its residual
+    (:func:`_rqi`).
     """
     n, kb = Ku.shape
     l2 = lam * lam
@@ -173,20 +186,22 @@ def _solve_symmetric(Ku, Cu, Mu, reach, lam, b, W):
         piv = W[k, 0]
         if piv == 0.0:
             piv = 1e-300
-            W[k, 0] = piv
+        inv = 1.0 / piv
+        W[k, 0] = inv
+        xk = x[k]
         r = min(reach[k], n - 1 - k)
         for q in range(1, r + 1):
-            f = W[k, q] / piv
+            f = W[k, q] * inv
             if f != 0.0:
                 for c in range(q, r + 1):
                     W[k + q, c - q] -= f * W[k, c]
-                x[k + q] -= f * x[k]
+                x[k + q] -= f * xk
+            W[k, q] = f
     for k in range(n - 1, -1, -1):
-        piv = W[k, 0]
-        s = x[k] / piv
+        s = x[k] * W[k, 0]
         r = min(reach[k], n - 1 - k)
         for q in range(1, r + 1):
-            s -= (W[k, q] / piv) * x[k + q]
+            s -= W[k, q] * x[k + q]
         x[k] = s
     return x
 
@@ -218,18 +233,63 @@ def _quotient(Ku, Cu, Mu, y, lam, Ky, Cy, My):
 
 
 @_njit
-def _deflate(y, lq, lf, Xf, MXf, CXf, nf):
-    """Clear ``y`` of the first ``nf`` found modes within 5 % of ``lq``
-    (see :func:`_rqi`)."""
-    for f in range(nf):
-        if abs(lf[f] - lq) <= 0.05 * abs(lq):
-            bx = (lf[f] + lq) * MXf[:, f] + CXf[:, f]
-            y -= Xf[:, f] * (np.sum(bx * y) / np.sum(bx * Xf[:, f]))
+def _deflate(y, lq, Ku, Cu, Mu, found):
+    """Clear ``y`` of the found modes within 5 % of ``lq`` (see
+    :func:`_rqi`; ``found`` as :func:`_found`).
+
+    A found mode's ``M x_f``, ``C x_f`` and ``x_f^T M x_f``,
+    ``x_f^T C x_f`` are made the first time one is needed (most found
+    modes are never within 5 % of a restart).
+    """
+    lf, Xf, MXf, CXf, aM, aC, ready, nf = found
+    for f in range(nf[0]):
+        if abs(lf[f] - lq) > 0.05 * abs(lq):
+            continue
+        if not ready[f]:
+            _found_products(Ku, Cu, Mu, found, f)
+        s = lf[f] + lq
+        num = 0.0j
+        for i in range(y.size):
+            num += (s * MXf[f, i] + CXf[f, i]) * y[i]
+        ratio = num / (s * aM[f] + aC[f])
+        for i in range(y.size):
+            y[i] -= Xf[f, i] * ratio
 
 
 @_njit
-def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, lf, Xf, MXf, CXf,
-                nf, own_shift, tol, max_iter):
+def _found_products(Ku, Cu, Mu, found, f):
+    """``M x_f``, ``C x_f``, ``x_f^T M x_f``, ``x_f^T C x_f`` of found
+    mode ``f`` into ``found`` (:func:`_found`)."""
+    lf, Xf, MXf, CXf, aM, aC, ready, nf = found
+    _band_apply3(Ku, Cu, Mu, Xf[f], np.empty_like(Xf[f]), CXf[f], MXf[f])
+    aM[f] = np.sum(Xf[f] * MXf[f])
+    aC[f] = np.sum(Xf[f] * CXf[f])
+    ready[f] = True
+
+
+@_njit
+def _found(lf, Xf, nf):
+    """The found modes of a restart, with room for the ones it finds.
+
+    ``lf`` (room,), ``Xf`` (room, n): the eigenpairs, the first ``nf``
+    filled; returned with their products ``M x_f``, ``C x_f`` (room, n),
+    ``x_f^T M x_f``, ``x_f^T C x_f`` (room,), which of those are made
+    (:func:`_found_products`, on demand) and ``nf`` in a (1,) array (it
+    grows as restarts converge).
+    """
+    room, n = Xf.shape
+    count = np.empty(1, dtype=np.int64)
+    count[0] = nf
+    return (lf, Xf, np.empty((room, n), dtype=np.complex128),
+            np.empty((room, n), dtype=np.complex128),
+            np.empty(room, dtype=np.complex128),
+            np.empty(room, dtype=np.complex128),
+            np.zeros(room, dtype=np.bool_), count)
+
+
+@_njit
+def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, found, own_shift,
+                tol, max_iter):
     """One column of :func:`_rqi`: ``(x, lam, resid, M x, C x, solves)``."""
     n = x.size
     W = np.empty((n, Ku.shape[1]), dtype=np.complex128)
@@ -238,12 +298,12 @@ def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, lf, Xf, MXf, CXf,
     My = np.empty(n, dtype=np.complex128)
     counts = np.zeros(2, dtype=np.int64)
     one = np.empty(1, dtype=np.complex128)
-    restart = nf > 0
+    restart = found[7][0] > 0
     if restart and own_shift:
         # the start cleared of the modes found, and its own Rayleigh
         # quotient as the shift (the start's eigenvalue is often a found
         # one, where the deflated solve loses its accuracy)
-        _deflate(x, lq, lf, Xf, MXf, CXf, nf)
+        _deflate(x, lq, Ku, Cu, Mu, found)
         x /= np.sqrt(np.sum(np.abs(x) ** 2))
         lq, rq = _quotient(Ku, Cu, Mu, x, lq, Ky, Cy, My)
     else:
@@ -265,7 +325,7 @@ def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, lf, Xf, MXf, CXf,
             y = _solve_shifted(Kb, Cb, Mb, kl, one,
                                rhs.reshape(n, 1).copy())[:, 0]
             counts[1] += 1
-            _deflate(y, lq, lf, Xf, MXf, CXf, nf)
+            _deflate(y, lq, Ku, Cu, Mu, found)
             y = y / np.sqrt(np.sum(np.abs(y) ** 2))
             mu, r = _quotient(Ku, Cu, Mu, y, lq, Ky, Cy, My)
         stalled = r <= 1e2 * tol and r > 0.5 * rq
@@ -276,8 +336,8 @@ def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, lf, Xf, MXf, CXf,
 
 
 @_njit
-def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
-         nf, own_shift, tol, accept, max_iter):
+def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, nf, own_shift,
+         tol, accept, max_iter):
     """Rayleigh quotient iteration of every column, one after the other.
 
     Each step solves ``T(lam) y = T'(lam) x`` by the unpivoted symmetric
@@ -287,9 +347,8 @@ def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
     relative residual ``<= tol`` or when the residual stagnates below
     ``1e2 tol`` (the round-off floor); at most ``max_iter`` steps.
 
-    Deflation (a restart, ``nf > 0``): the first ``nf`` columns of
-    ``lf, Xf`` (with ``MXf = M Xf``, ``CXf = C Xf``) are modes already
-    found; each iterate is cleared of those within 5 % of its eigenvalue by
+    Deflation (a restart, ``nf > 0``): the first ``nf`` of ``lf`` and rows
+    of ``Xf`` (room, n) are modes already found; each iterate is cleared of those within 5 % of its eigenvalue by
     the oblique projection ``y -= x_f (x_f^T B y) / (x_f^T B x_f)``,
     ``B = (lam_f + lam) M + C``, which leaves every other eigenvector of
     the symmetric problem unchanged
@@ -310,19 +369,21 @@ def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, MXf, CXf,
     k = X.shape[1]
     resid = np.empty(k)
     counts = np.zeros(2, dtype=np.int64)
+    found = _found(lf, Xf, nf)
+    count = found[7]
     for q in range(k):
         x, lq, rq, Mx, Cx, c = _rqi_column(
-            Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, X[:, q].copy(), lam[q], lf, Xf,
-            MXf, CXf, nf, own_shift, tol, max_iter)
+            Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, X[:, q].copy(), lam[q], found,
+            own_shift, tol, max_iter)
         lam[q], resid[q] = lq, rq
         X[:, q] = x
         counts += c
-        if nf > 0 and rq <= accept and nf < lf.size:
-            lf[nf] = lq
-            Xf[:, nf] = x
-            MXf[:, nf] = Mx
-            CXf[:, nf] = Cx
-            nf += 1
+        f = count[0]
+        if f > 0 and rq <= accept and f < lf.size:
+            lf[f] = lq
+            Xf[f] = x
+            count[0] = f + 1
+            _found_products(Ku, Cu, Mu, found, f)
     return lam, X, resid, counts
 
 
@@ -338,9 +399,9 @@ def _starts(omega, Cm, shapes):
         Their eigenvectors in the FE DOFs.
     """
     m = omega.size
-    lams, xs = [], []
     half = (WINDOW - CORE) // 2
-    for c0 in range(0, m, CORE):
+
+    def window(c0):
         c1 = min(m, c0 + CORE)
         w0, w1 = max(0, c0 - half), min(m, c1 + half)
         k = w1 - w0
@@ -353,9 +414,37 @@ def _starts(omega, Cm, shapes):
         centre = (p * np.arange(w0, w1)[:, None]).sum(0) / p.sum(0)
         keep = ((centre >= c0 - 0.5) & (centre < c1 - 0.5)
                 & (lam.imag >= -1e-9 * np.abs(lam)))
-        lams.append(lam[keep])
-        xs.append(shapes[:, w0:w1] @ V[:k, keep])
+        return lam[keep], shapes[:, w0:w1] @ V[:k, keep]
+
+    lams, xs = zip(*_map(window, range(0, m, CORE)))
     return np.concatenate(lams), np.concatenate(xs, axis=1)
+
+
+def _threads():
+    """:data:`THREADS`, or the cores this process may use (at most 4)."""
+    if THREADS is not None:
+        return THREADS
+    try:
+        n = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        n = os.cpu_count() or 1
+    return max(1, min(4, n))
+
+
+def _map(fn, items):
+    """``[fn(i) for i in items]`` on :func:`_threads` threads.
+
+    The parts are independent and each is computed as it would be alone
+    (numpy's LAPACK and railcorr's compiled loops release the GIL; the
+    BLAS is held to one thread by the caller), so the result is the same
+    on any number of threads.
+    """
+    items = list(items)
+    t = min(_threads(), len(items))
+    if t <= 1:
+        return [fn(i) for i in items]
+    with cf.ThreadPoolExecutor(t) as ex:
+        return list(ex.map(fn, items))
 
 
 def _duplicates(lam, X):
@@ -399,24 +488,34 @@ def refined_modes(model, undamped, Cm):
     kl = model.bandwidth
     Kb, Cb, Mb = (_full_band(A, kl) for A in (K, C, M))
     bd = _banded.bands(K, C, M, kl)
-    with _blas.one_thread():    # dozens of small eig: one thread
+    with _blas.one_thread():    # dozens of small eig: one thread each
         lam0, X0 = _starts(undamped.omega, Cm, undamped.shapes)
     X0 = X0 / np.linalg.norm(X0, axis=0)
+
+    def rqi(lam, X, lf, Xf, nf, own_shift):
+        return _rqi(*bd.upper, bd.reach, Kb, Cb, Mb, kl, lam.copy(),
+                    np.asfortranarray(X), lf, Xf, nf, own_shift, 1e-14,
+                    RESIDUAL_TOL, MAX_ITER)[:3]
+
     def iterate(lam, X, found=None, own_shift=False):
         """:func:`_rqi` (``found``: the modes to deflate, a restart)."""
         k = lam.size
         if found is None:
-            lf, Xf, nf = np.zeros(0, dtype=np.complex128), np.zeros((n, 0)), 0
+            # every start on its own: in blocks of columns, on threads
+            cut = np.linspace(0, k, min(_threads(), k) + 1).astype(int)
+            none = np.zeros(0, dtype=np.complex128), np.zeros((0, n), complex)
+            parts = _map(lambda j: rqi(lam[cut[j]:cut[j + 1]],
+                                       X[:, cut[j]:cut[j + 1]], *none, 0,
+                                       False), range(cut.size - 1))
+            lam = np.concatenate([p[0] for p in parts])
+            X = np.asfortranarray(np.concatenate([p[1] for p in parts], 1))
+            resid = np.concatenate([p[2] for p in parts])
         else:
             nf = found[0].size
-            lf = np.concatenate([found[0], np.zeros(k)])
-            Xf = np.concatenate([found[1], np.zeros((n, k))], axis=1)
-        Xf = np.asfortranarray(Xf, dtype=np.complex128)
-        lam, X, resid = _rqi(
-            *bd.upper, bd.reach, Kb, Cb, Mb, kl, lam.copy(),
-            np.asfortranarray(X), lf, Xf, np.asfortranarray(M @ Xf),
-            np.asfortranarray(C @ Xf), nf, own_shift, 1e-14, RESIDUAL_TOL,
-            MAX_ITER)[:3]
+            lf = np.zeros(nf + k, dtype=np.complex128)
+            Xf = np.zeros((lf.size, n), dtype=np.complex128)  # rows: modes
+            lf[:nf], Xf[:nf] = found[0], found[1].T
+            lam, X, resid = rqi(lam, X, lf, Xf, nf, own_shift)
         # one of a conjugate pair found as the other: Im >= 0 kept
         low = lam.imag < 0
         lam[low], X[:, low] = np.conj(lam[low]), np.conj(X[:, low])
