@@ -254,3 +254,11 @@ def test_refined_modes_do_not_depend_on_the_threads(monkeypatch, track):
     (lam1, X1, real1), (lam3, X3, real3) = out
     assert np.array_equal(lam1, lam3) and np.array_equal(real1, real3)
     assert np.array_equal(X1, X3)
+
+
+@pytest.mark.parametrize("bad", [0, -1, 1.5, True])
+def test_thread_count_is_checked(monkeypatch, bad):
+    monkeypatch.setattr(eigen, "THREADS", bad)
+    with pytest.raises(ValueError, match="THREADS must be None or an "
+                       "integer >= 1"):
+        eigen.refined_modes(*_refine(dataclasses.replace(TRACK, n_bays=8)))

@@ -423,7 +423,11 @@ def _starts(omega, Cm, shapes):
 def _threads():
     """:data:`THREADS`, or the cores this process may use (at most 4)."""
     if THREADS is not None:
-        return THREADS
+        if isinstance(THREADS, bool) or not isinstance(
+                THREADS, (int, np.integer)) or THREADS < 1:
+            raise ValueError(f"railcorr.passage.eigen.THREADS must be None "
+                             f"or an integer >= 1, got {THREADS!r}")
+        return int(THREADS)
     try:
         n = len(os.sched_getaffinity(0))
     except AttributeError:  # pragma: no cover - not on Linux
