@@ -664,7 +664,7 @@ def bogie_bound(track: Track, wheelset: Wheelset, speed_kmh: float,
     rot = np.full(f.size, -np.inf)
     lo, hi = np.zeros(f.size), np.zeros(f.size)
     for d in bases:
-        rot = np.maximum(rot, _rotation_coupling(model, track, om, d))
+        rot = np.maximum(rot, _rotation_coupling(model, track, f, d))
         A = model.frf(f, [x1, x1 + d], [x1, x1 + d])
         single = kh / (1 + kh * (A[:, 0, 0] - 1 / (m * om**2)))
         coupling = np.maximum(coupling, 20 * np.log10(
@@ -687,7 +687,7 @@ def bogie_bound(track: Track, wheelset: Wheelset, speed_kmh: float,
         index=pd.Index(centres, name="wavelength_m"))
 
 
-def _rotation_coupling(model, track, omega, d, n_positions=8):
+def _rotation_coupling(model, track, freqs_hz, d, n_positions=8):
     """Rail rotation at a wheel from a force a wheelbase ahead, relative.
 
     Over ``n_positions`` wheel positions across the centre bay: the rms of
@@ -696,22 +696,11 @@ def _rotation_coupling(model, track, omega, d, n_positions=8):
     creepage), dB.
     """
     _, xs = linear.bay_positions(track, n_positions)
-    x_all = np.concatenate([xs, xs + d])
-    dofs, nw, npsi = model.rail_shape(x_all)
-    B = np.zeros((model.n_dof, x_all.size))
-    for j in range(x_all.size):
-        np.add.at(B[:, j], dofs[j], nw[j])
-    rows = np.unique(dofs[:n_positions][dofs[:n_positions] >= 0])
-    u = model.solve(omega, B, rows=rows)
-    where = {r: i for i, r in enumerate(rows)}
-    psi = np.zeros((omega.size, n_positions, 2), dtype=complex)
-    for p in range(n_positions):
-        for q, col in enumerate((p, n_positions + p)):
-            for dof, shape in zip(dofs[p], npsi[p]):
-                if dof >= 0:
-                    psi[:, p, q] += shape * u[:, where[dof], col]
-    point = np.sqrt(np.mean(np.abs(psi[:, :, 0]) ** 2, axis=1))
-    cross = np.sqrt(np.mean(np.abs(psi[:, :, 1]) ** 2, axis=1))
+    H = model.frf(freqs_hz, xs, np.concatenate([xs, xs + d]),
+                  response="rotation")
+    p = np.arange(n_positions)
+    point = np.sqrt(np.mean(np.abs(H[:, p, p]) ** 2, axis=1))
+    cross = np.sqrt(np.mean(np.abs(H[:, p, n_positions + p]) ** 2, axis=1))
     return 20 * np.log10(cross / point)
 
 

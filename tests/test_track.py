@@ -215,6 +215,26 @@ def test_condensed_solver_matches_pivoted_lapack(monkeypatch):
                                m.frf(f[:20], [1.0], [2.0], method="lapack"))
 
 
+def test_rotation_receptance_is_reciprocal_to_a_moment():
+    """Maxwell-Betti: the rail's rotation at x per unit force at y is its
+    displacement at y per unit moment at x (K, C, M symmetric), the moment
+    applied through the rotation shape functions and solved by LAPACK."""
+    m = track.build(remedies.random_spacing(small(n_bays=9), 0.035, seed=1))
+    f = np.array([20.0, 400.0, 1200.0, 3000.0])
+    x, y = m.midspan_x, m.centre_sleeper_x + 0.83
+    rot = m.frf(f, [x], [y], response="rotation")[:, 0, 0]
+    dofs, nw, npsi = m.rail_shape(np.array([x, y]))
+    moment = np.zeros((m.n_dof, 1))
+    np.add.at(moment[:, 0], dofs[0], npsi[0])
+    u = m.solve(2 * np.pi * f, moment, method="lapack")[:, :, 0]
+    np.testing.assert_allclose(rot, u[:, dofs[1]] @ nw[1], rtol=1e-9)
+    # another quantity than the displacement receptance
+    assert not np.allclose(rot, m.frf(f, [x], [y])[:, 0, 0], rtol=0.1,
+                              atol=0.0)
+    with pytest.raises(ValueError, match="response = 'slope'"):
+        m.frf(f, [x], [y], response="slope")
+
+
 def test_solve_checks_its_arguments():
     m = track.build(small(n_bays=6))
     om = 2 * np.pi * np.array([100.0, 900.0])

@@ -279,8 +279,8 @@ class TrackModel:
 
     # -- frequency response ----------------------------------------------
     def frf(self, freqs_hz, x_response: Sequence[Position],
-            x_force: Sequence[Position], method: str = "condensed"
-            ) -> np.ndarray:
+            x_force: Sequence[Position], method: str = "condensed", *,
+            response: str = "displacement") -> np.ndarray:
         """Receptance matrix between rail points.
 
         Parameters
@@ -296,18 +296,26 @@ class TrackModel:
             sleeper spacing alike.  ``"lapack"``: the independent
             reference, a pivoted banded LU (``zgbsv``) of the full model,
             one frequency at a time.
+        response : {"displacement", "rotation"}
+            What is read at the response points: the rail's vertical
+            displacement ``w`` (default) or its section rotation ``psi``.
 
         Returns
         -------
-        numpy.ndarray, complex, shape (n_freq, n_response, n_force), m/N
+        numpy.ndarray, complex, shape (n_freq, n_response, n_force)
+            m/N (displacement) or rad/N (rotation).
         """
         f = check_freqs(freqs_hz)
         if method not in ("condensed", "lapack"):
             raise ValueError(f"method = {method!r} is not one of 'condensed', "
                              "'lapack'")
+        if response not in ("displacement", "rotation"):
+            raise ValueError(f"response = {response!r} is not one of "
+                             "'displacement', 'rotation'")
         xr = np.array([self.position_x(x) for x in x_response], dtype=float)
         xf = np.array([self.position_x(x) for x in x_force], dtype=float)
-        dr, nr, _ = self.rail_shape(xr)
+        dr, nw_r, npsi_r = self.rail_shape(xr)
+        nr = nw_r if response == "displacement" else npsi_r
         df, nf, _ = self.rail_shape(xf)
         B = np.zeros((self.n_dof, xf.size))
         for k in range(xf.size):
