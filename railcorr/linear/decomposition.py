@@ -27,7 +27,7 @@ import pandas as pd
 
 from railcorr import passage as psg
 from railcorr import roughness as rough
-from railcorr.linear.spectra import (_band_index, _band_nodes,
+from railcorr.linear.spectra import (_band_nodes, _band_sum,
                                      _check_points, _frozen_harmonics,
                                      _spectrum_arg)
 from railcorr.linear.transfer import CAUSES, _case, _db, _transfer_at
@@ -69,13 +69,9 @@ def band_causes(track: Track, wheelset: Wheelset, speed_kmh: float, *,
                           n_positions, numerics)
     Wm, m = _frozen_harmonics(sol["W"])
     kl = k[:, None] + 2 * np.pi * m[None, :] / track.sleeper.spacing
-    band = _band_index(kl, centres)
-    ok = band >= 0
-    weight = (np.repeat(power, n_points) / n_points)[:, None]
 
     def per_band(values):
-        return np.bincount(band[ok], weights=(values * weight)[ok],
-                           minlength=centres.size)
+        return _band_sum(values, kl, centres, power, n_points)
 
     total = per_band(np.abs(Wm) ** 2)
     out = {"nominal_mm": rough.nominal_mm(centres), "wear_db": _db(total)}

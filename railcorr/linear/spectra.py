@@ -83,15 +83,20 @@ def _band_power(Tm, k_l, centres, power, n_points):
     ``Tm``, ``k_l`` (n_band * n_points, n_harm): per unit amplitude of the
     roughness component at node ``(band, point)``, whose band mean square
     ``power`` is spread evenly over the band's nodes.  Each harmonic lands
-    in the band holding its wavenumber.  Returns ``(total, own)`` per band:
-    all harmonics, and the harmonic at the roughness's own wavenumber.
+    in the band holding its wavenumber.  Returns the power per band (all
+    harmonics).
     """
-    n_band = centres.size
-    pw = np.abs(Tm) ** 2 * (np.repeat(power, n_points) / n_points)[:, None]
+    return _band_sum(np.abs(Tm) ** 2, k_l, centres, power, n_points)
+
+
+def _band_sum(values, k_l, centres, power, n_points):
+    """:func:`_band_power` of any per-node ``values`` (``|Tm|^2`` there; a
+    cross power ``Re(P_m W_m^*)`` for a cause's share of a band)."""
+    weight = (np.repeat(power, n_points) / n_points)[:, None]
     band = _band_index(k_l, centres)
     ok = band >= 0
-    total = np.bincount(band[ok], weights=pw[ok], minlength=n_band)
-    return total
+    return np.bincount(band[ok], weights=(values * weight)[ok],
+                       minlength=centres.size)
 
 
 def _field_harmonics(track, wheelset, speed, k, op, contact, wear,
