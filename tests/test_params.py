@@ -7,7 +7,6 @@ import subprocess
 
 import pytest
 
-from railcorr import params
 from railcorr.params import (
     FREIGHT_TRAFFIC, ICM3_PASSENGER, LOCO1700_FREIGHT, PASSENGER_TRAFFIC,
     SILENT_TRACK, UIC54, UIC60, Ballast, Contact, Pad, Rail, Sleeper, Track,
