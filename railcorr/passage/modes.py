@@ -130,10 +130,10 @@ def complex_modes(track: Track, f_max_hz: float,
         and an inverse, O(m^3).  ``"refined"`` (default): the damped modes
         refined from the undamped ones by Rayleigh quotient iteration on the
         banded FE matrices (:func:`railcorr.passage.eigen.refined_modes`; on
-        the 50-bay model 1.2-1.8 s against 31-47 s for "dense" at load
-        average 4-5, benchmarks/bench_track_setup.py; the same modes to
-        round-off), with the dense problem as the fall-back when its checks
-        fail.
+        the 50-bay model about 0.5 s against 5 s for "dense" on the 2-core
+        machine at load 1-1.5, benchmarks/bench_track_setup.py; the same
+        modes to round-off), with the dense problem as the fall-back when
+        its checks fail.
 
     Returns
     -------
@@ -158,14 +158,11 @@ def _truncated(track, method, f_max_hz):
 def _below(every: _ComplexModes, f_max_hz: float) -> _ComplexModes:
     """The modes of ``every`` whose ``|lam|`` is below ``2 pi f_max_hz``."""
     keep = np.abs(every.lam) < 2.0 * np.pi * f_max_hz
-    Lin = np.ascontiguousarray(every.Lin[:, keep])
-    Rw = Lin if every.Rw is every.Lin else np.ascontiguousarray(
-        every.Rw[:, keep])
-    return _ComplexModes(
-        lam=every.lam[keep], weight=every.weight[keep], Lin=Lin, Rw=Rw,
-        Vinv=(None if every.Vinv is None
-              else np.ascontiguousarray(every.Vinv[keep])),
-        n_modes=int(keep.sum()), method=every.method, shapes=every.shapes)
+    Lin = every.Lin[:, keep]
+    return _packed(every.lam[keep], every.weight[keep], Lin,
+                   Lin if every.Rw is every.Lin else every.Rw[:, keep],
+                   None if every.Vinv is None else every.Vinv[keep],
+                   every.method, every.shapes)
 
 
 @functools.lru_cache(maxsize=8)
@@ -174,13 +171,19 @@ def _complex_modes(track, method):
     model = trk.build(track)
     md = _modes(track, np.inf)
     lam, weight, Lin, Rw, Vinv, how = _damped(model, md, method)
-    same = Rw is Lin      # refined: the input is the output, one array
+    return _packed(lam, weight, Lin, Rw, Vinv, how, md.shapes)
+
+
+def _packed(lam, weight, Lin, Rw, Vinv, method, shapes) -> _ComplexModes:
+    """The modes with C-contiguous matrices; where ``Rw is Lin`` (refined:
+    the input is the output) they stay one array."""
+    same = Rw is Lin
     Lin = np.ascontiguousarray(Lin)
-    Rw = Lin if same else np.ascontiguousarray(Rw)
-    return _ComplexModes(lam=lam, weight=weight, Lin=Lin, Rw=Rw,
-                         Vinv=(None if Vinv is None
-                               else np.ascontiguousarray(Vinv)),
-                         n_modes=lam.size, method=how, shapes=md.shapes)
+    return _ComplexModes(
+        lam=lam, weight=weight, Lin=Lin,
+        Rw=Lin if same else np.ascontiguousarray(Rw),
+        Vinv=None if Vinv is None else np.ascontiguousarray(Vinv),
+        n_modes=lam.size, method=method, shapes=shapes)
 
 
 def _damped(model, md, method):
