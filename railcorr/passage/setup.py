@@ -248,17 +248,10 @@ def _filter_tables(profile, x, a_grid, geometry="linearised", radius=None):
     r, r1, r2 : numpy.ndarray, shape (x.size, a_grid.size)
         Filtered roughness (m), slope (-) and curvature (1/m).
     """
-    return [t[0] for t in _filter_tables_many(
+    nodes = _filter_nodes_many(
         float(profile.x[0]), profile.dx, np.asarray(profile.r)[None], x,
-        np.asarray(a_grid, dtype=float), geometry, radius)]
-
-
-def _filter_tables_many(grid_x0, dx, rs, x, a_grid, geometry="linearised",
-                        radius=None):
-    """:func:`_filter_nodes_many` at the wheel positions: the filtered
-    roughness, slope and curvature, each (n_profiles, x.size, a_grid.size)."""
-    return _at_steps(*_filter_nodes_many(grid_x0, dx, rs, x, a_grid,
-                                         geometry, radius))
+        np.asarray(a_grid, dtype=float), geometry, radius)
+    return [t[0] for t in _at_steps(*nodes)]
 
 
 def _at_steps(base, w, tabs):
@@ -270,7 +263,8 @@ def _at_steps(base, w, tabs):
     for c, tab in enumerate(tabs):
         acc = np.zeros((tab.shape[0], base.size, tab.shape[1]))
         for lag in range(w.shape[2]):
-            acc += w[c, :, lag, None] * tab[:, :, base + lag].transpose(0, 2, 1)
+            acc += (w[c, :, lag, None]
+                    * tab[:, :, base + lag].transpose(0, 2, 1))
         out.append(acc)
     return tuple(out)
 
