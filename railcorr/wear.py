@@ -47,10 +47,10 @@ import functools
 
 import numpy as np
 
-__all__ = ["depth_rate", "depth_scale", "depth_rate_linearised", "carter_power_centroid",
-           "traction_ratio", "wear_offset", "moving_mean", "deposit", "spread",
-           "spread_transfer", "resistance_factor", "AVERAGING_WINDOW",
-           "SPREADINGS"]
+__all__ = ["depth_rate", "depth_scale", "depth_rate_linearised",
+           "carter_power_centroid", "traction_ratio", "wear_offset",
+           "moving_mean", "deposit", "spread", "spread_transfer",
+           "resistance_factor", "AVERAGING_WINDOW", "SPREADINGS"]
 
 #: Time span of the paper's 20-evaluation mean (20 x 0.01 ms), s.
 AVERAGING_WINDOW = 0.2e-3

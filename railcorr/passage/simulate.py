@@ -247,13 +247,13 @@ def _finish(S, out, track, wheelset, contact, wear, numerics, solver,
     the wear by the paper's rules through the compiled twin
     (:func:`railcorr.passage.finish.wear_centres`, bit for bit the numpy
     composition that ``compiled=False`` and the other rules use)."""
-    N, F, gam, a, b, zw, w_r, us, r, r1, r2, kx = out
-    R = wheelset.wheel_radius
     envelope = numerics.contact_geometry == "envelope"
     if (compiled and not envelope and numerics.wear_spreading == "centre"
             and numerics.wear_products == "full"):
         return _finish_compiled(S, out, track, wheelset, contact, wear,
                                 numerics, solver)
+    N, F, gam, a, b, zw, w_r, us, r, r1, r2, kx = out
+    R = wheelset.wheel_radius
     # contact-point speed v / (1 - R r''), with the same floor as Hertz
     if numerics.contact_speed:
         vc = S.speed / np.maximum(1.0 - R * r2, numerics.curvature_floor)
@@ -321,6 +321,8 @@ def _wear_grid(track, numerics):
 
 
 def _result(S, out, vc, grid, depth_grid, track, wheelset, solver, numerics):
+    """The PassageResult of the outputs ``out`` (12, n), the contact speed
+    ``vc`` and the wear ``depth_grid`` on ``grid``."""
     N, F, gam, a, b, zw, w_r, us, r, r1, r2, kx = out
     return PassageResult(
         time=S.dt * np.arange(S.x.size), x=S.x, normal_force=N,
@@ -350,8 +352,8 @@ def _finish_compiled(S, out, track, wheelset, contact, wear, numerics,
     vc, x_wear, depth = np.empty(n), np.empty(n), np.empty(n)
     fin.wear_centres(
         rows, S.x, float(S.speed), float(wheelset.wheel_radius),
-        float(numerics.curvature_floor),
-        wr.depth_scale(wear), float(contact.friction), kind, factor, q_table, off_table,
+        float(numerics.curvature_floor), wr.depth_scale(wear),
+        float(contact.friction), kind, factor, q_table, off_table,
         bool(numerics.contact_shift), bool(numerics.contact_speed),
         _averaging_steps(numerics, S.dt), vc, x_wear, depth)
     grid = _wear_grid(track, numerics)
