@@ -26,6 +26,7 @@ say why the run left it.
 from __future__ import annotations
 
 import dataclasses
+import inspect
 
 import numpy as np
 import pandas as pd
@@ -237,10 +238,10 @@ def cached_level_study(name: str, directory=None, **kwargs):
         The table as :func:`level_study` returns it, the growth cache's
         sidecar, and whether both caches were reused.
     """
-    kw = dict(track=params.SILENT_TRACK, traffic=params.PASSENGER_TRAFFIC,
-              offsets_db=OFFSETS_DB, switches=None, n_realisations=7,
-              numerics=passage.Numerics(f_max_hz=passage.EVERY_MODE), seed=0)
-    kw.update(kwargs)
+    # level_study's own defaults (one place: the record and the run agree)
+    bound = inspect.signature(level_study).bind(**kwargs)
+    bound.apply_defaults()
+    kw = bound.arguments
     record = study_record(kw["track"], kw["traffic"], kw["offsets_db"],
                           kw["switches"], kw["n_realisations"],
                           kw["numerics"], kw["seed"])
