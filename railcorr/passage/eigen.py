@@ -290,7 +290,7 @@ def _found(lf, Xf, nf):
 @_njit
 def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, found, own_shift,
                 tol, max_iter):
-    """One column of :func:`_rqi`: ``(x, lam, resid, M x, C x, solves)``."""
+    """One column of :func:`_rqi`: ``(x, lam, resid, solves)``."""
     n = x.size
     W = np.empty((n, Ku.shape[1]), dtype=np.complex128)
     Ky = np.empty(n, dtype=np.complex128)
@@ -298,7 +298,7 @@ def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, found, own_shift,
     My = np.empty(n, dtype=np.complex128)
     counts = np.zeros(2, dtype=np.int64)
     one = np.empty(1, dtype=np.complex128)
-    restart = found[7][0] > 0
+    restart = found[7][0] > 0       # modes found to deflate (_found)
     if restart and own_shift:
         # the start cleared of the modes found, and its own Rayleigh
         # quotient as the shift (the start's eigenvalue is often a found
@@ -332,7 +332,7 @@ def _rqi_column(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, x, lq, found, own_shift,
         x, lq, rq = y, mu, r
         if r <= tol or stalled:
             break
-    return x, lq, rq, My, Cy, counts
+    return x, lq, rq, counts
 
 
 @_njit
@@ -348,10 +348,10 @@ def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, nf, own_shift,
     ``1e2 tol`` (the round-off floor); at most ``max_iter`` steps.
 
     Deflation (a restart, ``nf > 0``): the first ``nf`` of ``lf`` and rows
-    of ``Xf`` (room, n) are modes already found; each iterate is cleared of those within 5 % of its eigenvalue by
-    the oblique projection ``y -= x_f (x_f^T B y) / (x_f^T B x_f)``,
-    ``B = (lam_f + lam) M + C``, which leaves every other eigenvector of
-    the symmetric problem unchanged
+    of ``Xf`` (room, n) are modes already found; each iterate is cleared
+    of those within 5 % of its eigenvalue by the oblique projection
+    ``y -= x_f (x_f^T B y) / (x_f^T B x_f)``, ``B = (lam_f + lam) M + C``,
+    which leaves every other eigenvector of the symmetric problem unchanged
     (``x_a^T ((lam_a + lam_b) M + C) x_b = 0``), so the iteration finds a
     mode not yet found.  Each restart that converges (residual
     ``<= accept``) joins them (the arrays have room for it), so that two
@@ -372,7 +372,7 @@ def _rqi(Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, lam, X, lf, Xf, nf, own_shift,
     found = _found(lf, Xf, nf)
     count = found[7]
     for q in range(k):
-        x, lq, rq, Mx, Cx, c = _rqi_column(
+        x, lq, rq, c = _rqi_column(
             Ku, Cu, Mu, reach, Kb, Cb, Mb, kl, X[:, q].copy(), lam[q], found,
             own_shift, tol, max_iter)
         lam[q], resid[q] = lq, rq
