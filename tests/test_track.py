@@ -229,8 +229,8 @@ def test_rotation_receptance_is_reciprocal_to_a_moment():
     u = m.solve(2 * np.pi * f, moment, method="lapack")[:, :, 0]
     np.testing.assert_allclose(rot, u[:, dofs[1]] @ nw[1], rtol=1e-9)
     # another quantity than the displacement receptance
-    assert not np.allclose(rot, m.frf(f, [x], [y])[:, 0, 0], rtol=0.1,
-                              atol=0.0)
+    disp = m.frf(f, [x], [y])[:, 0, 0]
+    assert not np.allclose(rot, disp, rtol=0.1, atol=0.0)
     with pytest.raises(ValueError, match="response = 'slope'"):
         m.frf(f, [x], [y], response="slope")
 

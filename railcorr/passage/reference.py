@@ -69,9 +69,9 @@ def _run_reference(S: _Setup, track: Track, numerics: Numerics):
         n_c, f_c, zw, vw, omega, gam, w_r, psid, ok, n23 = _wheel_step(
             dt, S.speed, zw, vw, omega, n_c, f_c, n_c, f_c, w_star,
             c_ww + S.g_el[i], -S.head * c_wm, p_star, c_pw, -S.head * c_pm,
-            r, ch, alpha, beta,
-            c11, S.shear_modulus, S.mu, S.p0, S.torque, S.mass, S.inertia,
-            S.radius, S.head, hertz.lin_load, hertz.tension, ch ** (2 / 3))
+            r, ch, alpha, beta, c11, S.shear_modulus, S.mu, S.p0, S.torque,
+            S.mass, S.inertia, S.radius, S.head, hertz.lin_load,
+            hertz.tension, ch ** (2 / 3))
         u_new = us + un * n_c - S.head * um * f_c
         a_new = (4 / dt**2) * (u_new - u) - (4 / dt) * v - a
         v = v + 0.5 * dt * (a + a_new)
