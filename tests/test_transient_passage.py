@@ -22,7 +22,7 @@ from railcorr import roughness as rough
 from railcorr import wear as wr
 from railcorr.contact import creep_force as she
 from railcorr.contact.transient import transient_step
-from railcorr.passage import kernel
+from railcorr.passage import fast, kernel
 from railcorr.passage.settings import PASSAGE_STRIPS
 
 TRACK = dataclasses.replace(params.SILENT_TRACK, n_bays=20)
@@ -296,20 +296,25 @@ def _saved_step():
     return st, u_old, aux_old, eta, x
 
 
-def _solve_saved(st, u_old, aux_old, eta, x):
+def _solve_saved(st, u_old, aux_old, eta, x, geometry_tol=None):
+    """The saved step solved with the geometry following N at every call
+    (``geometry_tol`` None) or held to that tolerance."""
     ws = (np.zeros_like(u_old), np.zeros(3), np.zeros(x.size),
           np.zeros_like(u_old), np.zeros(x.size))
-    return kernel._solve_contact_transient(
-        st["d0"], st["c_n"], st["c_nf"], st["gam0"], st["c_g"], st["c_gn"],
-        st["k_h"], st["k23"], st["kc_unit"], st["mu"], st["n_guess"],
-        st["f_guess"], st["lin_load"], st["tension"], st["alpha"],
-        st["beta"], u_old, aux_old, *ws, eta, x)
+    args = (st["d0"], st["c_n"], st["c_nf"], st["gam0"], st["c_g"],
+            st["c_gn"], st["k_h"], st["k23"], st["kc_unit"], st["mu"],
+            st["n_guess"], st["f_guess"], st["lin_load"], st["tension"],
+            st["alpha"], st["beta"], u_old, aux_old, *ws, eta, x)
+    if geometry_tol is None:
+        return kernel._solve_contact_exact(*args)
+    return kernel._solve_contact_transient(*args, geometry_tol)
 
 
 def test_unsettled_step_is_settled_by_bisection():
-    """The saved step: Newton cycles across a jump of the force at fixed
-    state (a node passes the trailing edge as the patch grows with N);
-    bisection closes on the jump.  At the solution the normal equation
+    """The saved step, its geometry following N at every call: Newton
+    cycles across a jump of the force at fixed state (a node passes the
+    trailing edge as the patch grows with N); bisection closes on the
+    jump.  At the solution the normal equation
     holds (1e-12 of the approach) and the creep force f lies between the
     step's forces just either side (f - F < 0 below, > 0 above, a bracket
     of twice the solve's tolerance); the jump is larger than 100 times what the slope
@@ -342,3 +347,52 @@ def test_unsettled_step_is_settled_by_bisection():
         slopes.append(slope)
     assert f - delta - forces[0] < 0.0 < f + delta - forces[1]
     assert abs(forces[1] - forces[0]) > 100 * max(slopes) * st["c_g"] * 2 * delta
+
+
+def test_held_geometry_settles_the_saved_step_without_bisection():
+    """On a geometry held through the step the force has no jump in N (the
+    nodes inside the patch do not change), so the saved step that cycled
+    settles by Newton: two calls of the node pass (a trial, then the
+    solution, booked), N within the held tolerance of the geometry's.  N
+    agrees with the exact-geometry solve's within 1e-6, and F within the
+    force jump that solve closed on (the geometry of a patch a third of
+    1e-3 apart in size moves the trailing node's weight)."""
+    st, u_old, aux_old, eta, x = _saved_step()
+    tol = fast.TRANSIENT_GEOMETRY_TOL
+    n, f, ok, n23, calls, how = _solve_saved(st, u_old, aux_old, eta, x, tol)
+    assert ok and how == 0 and calls == 2
+    n_x, f_x, ok_x, _, _, bisected = _solve_saved(st, u_old, aux_old, eta, x)
+    assert ok_x and bisected
+    assert abs(n / n_x - 1.0) < 1e-6
+    n_geo = (n23 ** 1.5)
+    assert abs(n / n_geo - 1.0) <= tol
+    assert abs(f - f_x) < 1e-3 * st["mu"] * n
+
+
+@pytest.mark.slow
+def test_held_geometry_is_the_exact_geometry_within_a_millibel(
+        rough_runs, monkeypatch):
+    """The passage on the patch geometry held through each step (the
+    default) against the same passage on the geometry of each step's
+    solved N (tolerance 0): the wear per band, 12.5-100 mm, within 1e-3
+    dB, and within 0.01 dB at 10 mm (where the wear is 20 dB below the
+    other bands); N within 1e-4 of it at every step.  On the held geometry
+    the Newton step is exact unless a node changes between adhesion and slip:
+    fewer than 2.05 calls of the node pass per time step (a trial and the
+    solution), and under 1 % of the steps on the exact geometry."""
+    held = rough_runs["transient"]
+    monkeypatch.setattr(fast, "TRANSIENT_GEOMETRY_TOL", 0.0)
+    exact = passage.simulate(TRACK, WHEEL, _rough(), numerics=SHORT,
+                             model=TRANSIENT)
+    s0, s1 = (passage.wear_spectrum([r], lambda_min_m=0.01,
+                                    lambda_max_m=0.1) for r in (held, exact))
+    assert np.abs(s1 - s0).max() < 0.01
+    assert np.abs(s1 - s0)[s0.index > 0.011].max() < 1e-3
+    np.testing.assert_allclose(held.normal_force, exact.normal_force,
+                               rtol=1e-4)
+    steps = held.normal_force.size - 1
+    assert held.diagnostics["transient_calls_per_step"] < 2.05
+    assert held.diagnostics["transient_exact_geometry_steps"] < 0.01 * steps
+    # tolerance 0: the geometry made again at the solved N until the solve
+    # no longer moves N, at every step (so more calls)
+    assert exact.diagnostics["transient_calls_per_step"] > 3.0

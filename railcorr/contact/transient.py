@@ -114,7 +114,8 @@ from railcorr.contact._checks import _contact
 from railcorr.contact.kalker import kalker_c11
 # the compiled step, and the closed forms: importable from here too
 from railcorr.contact.transient_march import (_inside_range, _march, _node,
-                                              _release_all, transient_step)
+                                              _release_all, patch_shape,
+                                              patch_step, transient_step)
 from railcorr.contact.transient_theory import (harmonic_response,
                                                relaxation_length,
                                                step_response)

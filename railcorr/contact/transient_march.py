@@ -56,6 +56,33 @@ def _inside_range(x, m, h, aj):
 
 
 @_njit
+def _add_work(work, es, c0, c1, energy):
+    """Add a strip's work per node ``es[c0:c1]`` to ``work`` and its sum
+    to ``energy``, in node order."""
+    for c in range(c0, c1):
+        e = es[c]
+        work[c] += e
+        energy += e
+    return energy
+
+
+@_njit
+def _release(u_old, j, c0, c1, ka, work, energy):
+    """Nodes ``c0 <= c < c1`` of strip ``j``, outside the patch: the
+    energy stored in the material arriving there (``L q^2 / 2`` times the
+    cell's area, ``ka = area / L``) is released to the rail point, added
+    to ``work`` and ``energy`` in node order (nodes without any skipped:
+    most of them)."""
+    for c in range(c0, c1):
+        u = u_old[j, c + 1]
+        if u != 0.0:
+            e = 0.5 * u * u * ka
+            work[c] += e
+            energy += e
+    return energy
+
+
+@_njit
 def _node(u_adv, rigid, b0, b1, inv_flex):
     """One node over one step: new displacement, slip work per area, slipped.
 
@@ -150,20 +177,32 @@ def transient_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
         Frictional work of the step over the patch, >= 0 (the dissipation
         rate times dt).
     """
-    ny = u_old.shape[0]
-    m = u_old.shape[1]
-    h = x[1] - x[0]
-    for c in range(m):
-        work[c] = 0.0
-    aux_new[0] = creepage
-    g0 = aux_old[0]
-    dg = creepage - g0
     if not (normal_force > 0.0 and a > 0.0 and b > 0.0 and kc > 0.0
             and mu > 0.0):
-        energy = _release_all(u_old, u_new, work, aux_old[1], aux_old[2], h)
-        aux_new[1] = aux_old[1]
-        aux_new[2] = aux_old[2]
-        return 0.0, 0.0, 0.0, energy
+        return _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta,
+                           x, creepage, 0.0, a, b, mu, 0.0, 0.0,
+                           bookkeeping)
+    shape_sum, flex = patch_shape(sh, eta, x, a, b, kc)
+    return _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
+                       creepage, normal_force, a, b, mu, shape_sum, flex,
+                       bookkeeping)
+
+
+@_njit
+def patch_shape(sh, eta, x, a, b, kc):
+    """The patch's geometry on the nodes, for :func:`patch_step`.
+
+    Writes the pressure's shape ``sqrt(a_j^2 - x^2)`` on the nodes into
+    ``sh`` (0 outside) and returns its normalisation, with the force's own
+    weights (full slip gives mu N), and the strips' flexibility ``L``
+    (the exact linear slope): ``(shape_sum, flex)``, both 0 where no node
+    is inside the patch.  It depends on ``a``, ``b`` and ``kc`` only, so
+    that steps at other creepages and normal forces on the same geometry
+    may share it (:func:`patch_step`).
+    """
+    ny = sh.shape[0]
+    m = sh.shape[1]
+    h = x[1] - x[0]
     dy = 2.0 * b / ny
     # pass 1: the pressure's shape sqrt(a_j^2 - x^2) on the nodes (0
     # outside), its normalisation with the force's own weights (full slip
@@ -191,12 +230,54 @@ def transient_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
         part += sh[j, lo] * ((x[lo] + aj) - 0.5 * h)
         shape_sum += part
     shape_sum *= dy / a
-    if shape_sum <= 0.0:    # a patch with no node inside: no contact
+    if shape_sum <= 0.0:
+        return 0.0, 0.0
+    return shape_sum, (4.0 / ny) * s_sum * a * a * b / kc
+
+
+@_njit
+def patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
+               creepage, normal_force, a, b, mu, shape_sum, flex,
+               bookkeeping=True):
+    """:func:`transient_step` on a geometry made by :func:`patch_shape`.
+
+    ``sh``, ``shape_sum`` and ``flex`` are :func:`patch_shape`'s for the
+    semi-axes ``a``, ``b`` (and the stiffness it was given); the traction
+    bound is ``mu`` times the pressure of ``normal_force`` on that shape.
+    At a fixed geometry and state the force is piecewise linear in the
+    creepage and in the normal force, with the returned slope and slip
+    force (``dF/dN = slip_force / N``).  Arguments and returns as
+    :func:`transient_step`'s.
+    """
+    if not (normal_force > 0.0 and shape_sum > 0.0 and mu > 0.0):
+        return _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta,
+                           x, creepage, 0.0, a, b, mu, 0.0, 0.0,
+                           bookkeeping)
+    return _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
+                       creepage, normal_force, a, b, mu, shape_sum, flex,
+                       bookkeeping)
+
+
+@_njit
+def _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
+                creepage, normal_force, a, b, mu, shape_sum, flex,
+                bookkeeping):
+    """The node pass of :func:`patch_step` (``shape_sum`` 0: no contact,
+    everything released)."""
+    ny = u_old.shape[0]
+    m = u_old.shape[1]
+    h = x[1] - x[0]
+    for c in range(m):
+        work[c] = 0.0
+    aux_new[0] = creepage
+    g0 = aux_old[0]
+    dg = creepage - g0
+    if shape_sum <= 0.0:
         energy = _release_all(u_old, u_new, work, aux_old[1], aux_old[2], h)
         aux_new[1] = aux_old[1]
         aux_new[2] = aux_old[2]
         return 0.0, 0.0, 0.0, energy
-    flex = (4.0 / ny) * s_sum * a * a * b / kc
+    dy = 2.0 * b / ny
     inv_flex = 1.0 / flex
     aux_new[1] = flex
     aux_new[2] = dy
@@ -213,28 +294,19 @@ def transient_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
         aj = a * math.sqrt(1.0 - eta[j] * eta[j])
         lo, hi = _inside_range(x, m, h, aj)
         # the work of each node goes to es first (stores only: the loops
-        # vectorise)
-        for c in range(m):
-            u_new[j, c] = 0.0
-        es[m - 1] = 0.0
+        # vectorise); a trial writes no state
+        if bookkeeping:
+            for c in range(m):
+                u_new[j, c] = 0.0
         if hi < lo:         # no node inside: all stored energy released
             if bookkeeping:
-                for c in range(m - 1):
-                    u = u_old[j, c + 1]
-                    es[c] = 0.5 * u * u * ka
-                for c in range(m):
-                    work[c] += es[c]
-                    energy += es[c]
+                energy = _release(u_old, j, 0, m - 1, ka, work, energy)
             continue
         # outside the patch and not leaving it in this step: nothing, or
-        # stored energy released (the patch moved away from it)
+        # stored energy released (the patch moved away from it); the work
+        # is added in node order
         if bookkeeping:
-            for c in range(lo - 1):
-                u = u_old[j, c + 1]
-                es[c] = 0.5 * u * u * ka
-            for c in range(hi + 1, m - 1):
-                u = u_old[j, c + 1]
-                es[c] = 0.5 * u * u * ka
+            energy = _release(u_old, j, 0, lo - 1, ka, work, energy)
         # the node leaving at the trailing edge: slides to the zero bound
         # beyond the edge
         if lo >= 1 and bookkeeping:
@@ -267,7 +339,8 @@ def transient_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
                 w += 0.5 * (aj - xc) / h - 0.5
             if c == lo:
                 w += (xc + aj) / h - 0.5
-            u_new[j, c] = un
+            if bookkeeping:
+                u_new[j, c] = un
             f_sum += w * un
             if slipped:
                 s_sum_j += w * un
@@ -277,18 +350,18 @@ def transient_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
         # the nodes between: whole cells, weight h; branch-free (the
         # formulas of _node), so that the loop vectorises
         stuck_sum = 0.0
-        if not bookkeeping:     # the state and the force only
+        if not bookkeeping:     # the force only
             for c in range(lo + 1, hi):
                 b1 = bscale * sh[j, c]
                 b0 = bscale * sh[j, c + 1]
                 ua = min(max(u_old[j, c + 1], -b0), b0)
                 ut = ua + rigid_full
                 un = min(max(ut, -b1), b1)
-                u_new[j, c] = un
                 f_sum += un
-                stuck = 1.0 if un == ut else 0.0
-                s_sum_j += (1.0 - stuck) * un
-                stuck_sum += stuck
+                if un != ut:
+                    s_sum_j += un
+                else:
+                    stuck_sum += 1.0
             force += f_sum
             slip += s_sum_j
             slope += slope_n + 0.5 * h * stuck_sum
@@ -300,26 +373,31 @@ def transient_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
             ua = min(max(u_in, -b0), b0)
             ut = ua + rigid_full
             un = min(max(ut, -b1), b1)
-            ds = abs(ut - un)
-            sg = math.copysign(1.0, ut)
-            rise = max(sg * rigid_full - (b1 - b0), 1e-300)
-            t = min(max((b0 - sg * ua) / rise, 0.0), 1.0)
-            # (|u_in| - |ua|)(|u_in| + |ua|): exactly 0 when not clipped
-            es[c] = (0.5 * (abs(u_in) - abs(ua)) * (abs(u_in) + abs(ua))
-                     + ds * 0.5 * (b0 + t * (b1 - b0) + b1)) * ka
             u_new[j, c] = un
             f_sum += un
-            stuck = 1.0 if ds == 0.0 else 0.0
-            s_sum_j += (1.0 - stuck) * un
-            stuck_sum += stuck
+            # the node came in above its bound: it slid down to it first
+            e = 0.0
+            if ua != u_in:
+                e = 0.5 * (abs(u_in) - abs(ua)) * (abs(u_in) + abs(ua))
+            if un != ut:    # slipped: from where the bound was met, at t
+                ds = abs(ut - un)
+                sg = math.copysign(1.0, ut)
+                rise = max(sg * rigid_full - (b1 - b0), 1e-300)
+                t = min(max((b0 - sg * ua) / rise, 0.0), 1.0)
+                e += ds * 0.5 * (b0 + t * (b1 - b0) + b1)
+                s_sum_j += un
+            else:
+                stuck_sum += 1.0
+            es[c] = e * ka
         force += f_sum
         slip += s_sum_j
         slope += slope_n + 0.5 * h * stuck_sum
-        for c in range(m):
-            work[c] += es[c]
-            energy += es[c]
+        energy = _add_work(work, es, max(lo - 1, 0), hi + 1, energy)
+        energy = _release(u_old, j, hi + 1, m - 1, ka, work, energy)
     scale = h * dy * inv_flex
     return force * scale, slope * scale, slip * scale, energy
+
+
 
 
 @_njit

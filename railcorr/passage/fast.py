@@ -151,6 +151,12 @@ def _kernel_inputs(S: _Setup, track: Track, numerics: Numerics):
 #: patch is cut at the window (counted: ``transient_patch_cut_steps``).
 TRANSIENT_WINDOW_LOAD = 2.0
 TRANSIENT_WINDOW_MARGIN = 1.15
+#: The transient contact solve holds the patch's geometry (semi-axes and
+#: stiffness) of a time step while the solved N is within this share of
+#: the N it was made at: the semi-axes are then within a third of it of
+#: the solved N's (docs/model.md §10, "In the passage"; 0: the geometry
+#: follows N at every call, the reference the held one is tested against).
+TRANSIENT_GEOMETRY_TOL = 1e-3
 
 
 def _transient_inputs(S: _Setup, numerics: Numerics, model: Model,
@@ -163,8 +169,9 @@ def _transient_inputs(S: _Setup, numerics: Numerics, model: Model,
             on=0, eta=z1, x=z1, u=np.zeros((1, 2, 1, 1)),
             aux=np.zeros((1, 2, 3)), cur=np.zeros(1, np.int64), sh=z2,
             es=z1, work=z1, wb=z2, pad=0, shift=0.0, a_max=0.0,
+            geometry_tol=0.0,
             cut=np.zeros(1, np.int64), calls=np.zeros(1, np.int64),
-            bisected=np.zeros(1, np.int64))
+            bisected=np.zeros(1, np.int64), exact=np.zeros(1, np.int64))
     log_k = math.log(1.0 / S.radius)
     grid_k = S.k0 + S.dk * np.arange(S.tab_alpha.size)
     alpha0 = float(np.interp(log_k, grid_k, S.tab_alpha))
@@ -182,9 +189,11 @@ def _transient_inputs(S: _Setup, numerics: Numerics, model: Model,
         es=np.zeros(m), work=np.zeros(m),
         wb=np.zeros((n_prof, S.x.size + m + 2 * pad)), pad=pad,
         shift=float(S.radius) if model.contact_shift else 0.0,
-        a_max=float(a_max), cut=np.zeros(n_prof, np.int64),
+        a_max=float(a_max), geometry_tol=TRANSIENT_GEOMETRY_TOL,
+        cut=np.zeros(n_prof, np.int64),
         calls=np.zeros(n_prof, np.int64),
-        bisected=np.zeros(n_prof, np.int64))
+        bisected=np.zeros(n_prof, np.int64),
+        exact=np.zeros(n_prof, np.int64))
 
 
 def transient_rail_points(S: _Setup, tr: _Transient):
@@ -208,8 +217,9 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics, model: Model):
         ``modes``; with the transient contact also ``transient``: the
         rail points and the work over ``b`` (J/m) each profile left there,
         the steps whose patch the window cut, the calls of the
-        transient step and the steps its contact solve settled by
-        bisection.
+        transient step, the steps its contact solve settled by
+        bisection and those it solved on the geometry of the solved N
+        (the held one did not settle).
     """
     cm, path, modes, start = _kernel_inputs(S, track, numerics)
     roughness = S.patch_roughness()
@@ -222,5 +232,5 @@ def _run_fast(S: _Setup, track: Track, numerics: Numerics, model: Model):
     info = {"modes": cm.n_modes}
     if tr.on:
         info["transient"] = (transient_rail_points(S, tr), tr.wb, tr.cut,
-                             tr.calls, tr.bisected)
+                             tr.calls, tr.bisected, tr.exact)
     return out.transpose(0, 2, 1), counts, info

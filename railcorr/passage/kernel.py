@@ -73,6 +73,7 @@ from railcorr.passage.kernel_args import (_ContactAt, _HertzTables, _Path,
 from railcorr.passage.transient_solve import (_BRACKET_CALLS,
                                               _TRANSIENT_CALLS,
                                               _TRANSIENT_TOL, _approach_at,
+                                              _solve_contact_exact,
                                               _solve_contact_transient,
                                               _tr_step, _transient_accept,
                                               _transient_bracket,
@@ -536,13 +537,14 @@ def _wheel_step(dt, speed, state, n_guess, f_guess, rail, patch, wheel,
                                            tension)
     else:
         old = tr.cur[j]
-        n_c, f_c, ok, n23, calls, bisected = _solve_contact_transient(
+        n_c, f_c, ok, n23, calls, how = _solve_contact_transient(
             d0, cz + c_ww, c_wf, gam0, c_g, c_gn, ch, k23, kc_unit, mu,
             n_guess, f_guess, lin_load, tension, alpha, beta, tr.u[j, old],
             tr.aux[j, old], tr.u[j, 1 - old], tr.aux[j, 1 - old], tr.work,
-            tr.sh, tr.es, tr.eta, tr.x)
+            tr.sh, tr.es, tr.eta, tr.x, tr.geometry_tol)
         tr.calls[j] += calls
-        tr.bisected[j] += bisected
+        tr.bisected[j] += how == 2
+        tr.exact[j] += how > 0
     zw_new = z_star - cz * n_c
     vw_new = vw + dt / (2.0 * mass) * (2.0 * p0 - n_prev - n_c)
     om_new = om_star - c_om * f_c

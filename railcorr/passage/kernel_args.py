@@ -158,9 +158,12 @@ class _Transient(NamedTuple):
     pad: int             # rail points ahead of the first node's
     shift: float         # R with the contact shift on, else 0, m
     a_max: float         # the largest a the window covers, m
+    geometry_tol: float  # the held geometry's tolerance on N, a share
     cut: np.ndarray      # (n_prof,) int: steps with a > a_max
     calls: np.ndarray    # (n_prof,) int: calls of the transient step
     bisected: np.ndarray  # (n_prof,) int: steps solved by bisection
+    exact: np.ndarray    # (n_prof,) int: steps whose held geometry did
+    #                      not settle (solved on the geometry of N)
 
 
 class _RailAtWheel(NamedTuple):

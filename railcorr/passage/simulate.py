@@ -229,13 +229,14 @@ def _simulate(track, wheelset, profiles, speed_kmh, solver, contact, wear,
         results = [_finish(S, out, track, wheelset, contact, wear, numerics,
                            model, solver) for out in outs]
     else:
-        x_rail, wb, cut, calls, bisected = transient
+        x_rail, wb, cut, calls, bisected, exact = transient
         results = [_finish_transient(S, out, x_rail, wb[j], track, wheelset,
                                      wear, numerics, model, solver)
                    for j, out in enumerate(outs)]
-        for result, c, k, b in zip(results, cut, calls, bisected):
+        for result, c, k, b, e in zip(results, cut, calls, bisected, exact):
             result.diagnostics["transient_patch_cut_steps"] = int(c)
             result.diagnostics["transient_bisected_steps"] = int(b)
+            result.diagnostics["transient_exact_geometry_steps"] = int(e)
             result.diagnostics["transient_calls_per_step"] = float(
                 k / (S.x.size - 1))
     n = len(results)

@@ -1,14 +1,15 @@
 """The contact solve with the patch with memory, compiled (private).
 
 The contact solve of :mod:`railcorr.passage.contact_solve` with the creep
-force of the non-steady contact
-(:func:`railcorr.contact.transient.transient_step`) instead of the steady
-law: Newton on the step's linear
-model (:func:`_solve_contact_transient`), and bisection on the creep force
-where that does not settle (:func:`_transient_bracket`); the patch's start
-in steady rolling (:func:`_transient_start`) and, once a step is
-accepted, the swap of its state buffers and the work it leaves on the
-rail (:func:`_transient_accept`), all compiled.  The state is
+force of the non-steady contact (:mod:`railcorr.contact.transient`)
+instead of the steady law: Newton on the step's linear model, on a patch
+geometry held through the step (:func:`_solve_contact_transient`); the
+same with the geometry following N at every call where that does not
+settle (:func:`_solve_contact_exact`), and bisection on the creep force
+where Newton does not (:func:`_transient_bracket`); the patch's start in
+steady rolling (:func:`_transient_start`) and, once a step is accepted,
+the swap of its state buffers and the work it leaves on the rail
+(:func:`_transient_accept`), all compiled.  The state is
 :class:`railcorr.passage.kernel_args._Transient`.  Every function keeps
 IEEE arithmetic (``fastmath=False``: see :mod:`railcorr.passage.kernel`).
 """
@@ -17,6 +18,8 @@ from __future__ import annotations
 
 import math
 
+from railcorr.contact.transient import patch_shape as _tr_shape
+from railcorr.contact.transient import patch_step as _tr_patch
 from railcorr.contact.transient import transient_step as _tr_step
 from railcorr._jit import njit as _njit
 from railcorr.passage.contact_solve import _newton_start, _normal_law
@@ -27,22 +30,108 @@ _TRANSIENT_CALLS = 8
 #: model moves the point called at by less than this (scaled as the
 #: residual of :func:`railcorr.passage.contact_solve._solve_contact`;
 #: 1e-6 of mu N is a few 1e-2 N: the creepage written then differs from
-#: the wheel's by c_g dF, about 1e-7 of it).  The patch size follows
-#: N^(1/3), and a node may change between adhesion and slip: the linear
-#: model about a trial point is exact only to first order.
+#: the wheel's by c_g dF, about 1e-7 of it).  A node may change between
+#: adhesion and slip, and (in :func:`_solve_contact_exact`) the patch's
+#: size follows N^(1/3): the linear model about a trial point is then
+#: exact only to first order.
 _TRANSIENT_TOL = 1e-6
 #: Most calls of the transient step in the bisection that takes over where
 #: the Newton iteration of the transient contact solve did not settle.
 _BRACKET_CALLS = 80
+#: Most geometries made in one step before the exact solve takes over.
+_GEOMETRY_TRIES = 3
 
 
 @_njit
 def _solve_contact_transient(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23,
                              kc_unit, mu, n_guess, f_guess, lin_load, tension,
                              alpha, beta, u_old, aux_old, u_new, aux_new,
-                             work, sh, es, eta, x):
+                             work, sh, es, eta, x, geometry_tol):
     """:func:`railcorr.passage.contact_solve._solve_contact` with the patch
-    with memory (:func:`railcorr.contact.transient.transient_step`).
+    with memory, on a geometry held through the step.
+
+    The patch's semi-axes and stiffness are made once
+    (:func:`railcorr.contact.transient.patch_shape`) at the normal force
+    the solve starts from (the last two steps' forces extrapolated), and
+    the step is solved on that geometry
+    (:func:`railcorr.contact.transient.patch_step`).  At a fixed geometry
+    and state the creep force is piecewise linear in the creepage and in
+    N, so the 2x2 Newton on its linear model (:func:`_linear_solve`) is
+    exact unless a node changes between adhesion and slip: the first call
+    is a trial at the start, the second, booking the work, as a rule the
+    solution, accepted when the solution of its own linear model is the
+    point called at (within :data:`_TRANSIENT_TOL`).  The geometry is
+    kept if the solved N is within ``geometry_tol`` (a share) of the one
+    it was made at (:data:`railcorr.passage.fast.TRANSIENT_GEOMETRY_TOL`;
+    0: never), else made again at the solved N (at most
+    :data:`_GEOMETRY_TRIES` geometries); where that does not settle, the
+    solve whose geometry follows N at every call takes over
+    (:func:`_solve_contact_exact`).  Returns ``(N, F, converged,
+    |N_g|^(2/3), calls, how)``: ``N_g`` the normal force of the geometry
+    used (the patch's ``a`` and ``b``), ``calls`` the calls of the node
+    pass, ``how`` 0 on the held geometry, 1 on the geometry of N, 2 by
+    that solve's bisection.
+    """
+    d, scale_d, scale_f, n, dn, n23 = _newton_start(
+        d0, k_h, k23, mu, n_guess, f_guess, lin_load, tension)
+    f = f_guess
+    n_geo = n
+    n23_geo = n23
+    calls = 0
+    for _ in range(_GEOMETRY_TRIES):
+        if not n_geo > 0.0:
+            break
+        n13 = math.sqrt(n23_geo)
+        a_g = alpha * n13
+        b_g = beta * n13
+        shape_sum, flex = _tr_shape(sh, eta, x, a_g, b_g, kc_unit * n23_geo)
+        if not shape_sum > 0.0:
+            break
+        settled = False
+        booked = False
+        for call in range(_TRANSIENT_CALLS):
+            g = gam0 + c_gn * n - c_g * f
+            # the first call a trial (no work booked): on a held geometry
+            # the second is, as a rule, the solution
+            booked = call > 0
+            ft, slope, slip, _ = _tr_patch(
+                u_old, aux_old, u_new, aux_new, work, sh, es, eta, x, g, n,
+                a_g, b_g, mu, shape_sum, flex, booked)
+            calls += 1
+            dd, ff = _linear_solve(d, f, n, dn, g, ft, slope, slip, d0, c_n,
+                                   c_nf, gam0, c_g, c_gn, k_h, k23, lin_load,
+                                   tension, scale_d, scale_f)
+            if abs(dd - d) / scale_d + abs(ff - f) / scale_f < _TRANSIENT_TOL:
+                settled = True
+                break
+            d = dd
+            f = ff
+            n, dn, n23 = _normal_law(d, k_h, k23, lin_load, tension)
+        if not settled:
+            break
+        if abs(n - n_geo) <= geometry_tol * n_geo:
+            if not booked:      # accepted at once: book its work
+                _tr_patch(u_old, aux_old, u_new, aux_new, work, sh, es, eta,
+                          x, g, n, a_g, b_g, mu, shape_sum, flex, True)
+                calls += 1
+            return n, ft, True, n23_geo, calls, 0
+        n_geo = n
+        n23_geo = n23
+    n, f, ok, n23, more, bisected = _solve_contact_exact(
+        d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23, kc_unit, mu, n_guess,
+        f_guess, lin_load, tension, alpha, beta, u_old, aux_old, u_new,
+        aux_new, work, sh, es, eta, x)
+    return n, f, ok, n23, calls + more, 2 if bisected else 1
+
+
+@_njit
+def _solve_contact_exact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23, kc_unit,
+                         mu, n_guess, f_guess, lin_load, tension, alpha,
+                         beta, u_old, aux_old, u_new, aux_new, work, sh, es,
+                         eta, x):
+    """:func:`railcorr.passage.contact_solve._solve_contact` with the patch
+    with memory (:func:`railcorr.contact.transient.transient_step`), its
+    geometry following N exactly.
 
     Each call of the step at a trial ``(gamma, N)`` gives the force and,
     at the fixed state, its slope in the creepage and its slip part (the
@@ -83,28 +172,9 @@ def _solve_contact_transient(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23,
             else:
                 f_pos = f
                 has_pos = True
-        # dF/dN: the force at the bound grows as N; the adhering part
-        # keeps its displacements, and its stiffness b/L does not change
-        fn = slip / n if n > 0.0 else 0.0
-        # the 2x2 Newton on the linear model about the point called at
-        dd = d
-        ff = f
-        nn, dnn = n, dn
-        for it in range(40):
-            gg = gam0 + c_gn * nn - c_g * ff
-            r1 = dd - d0 + c_n * nn + c_nf * ff
-            r2 = ff - (ft + slope * (gg - g) + fn * (nn - n))
-            if abs(r1) / scale_d + abs(r2) / scale_f < 1e-13:
-                break
-            j11 = 1.0 + c_n * dnn
-            j21 = -(slope * c_gn + fn) * dnn
-            j22 = 1.0 + slope * c_g
-            det = j11 * j22 - c_nf * j21
-            if det == 0.0:
-                break
-            dd -= (r1 * j22 - r2 * c_nf) / det
-            ff -= (j11 * r2 - j21 * r1) / det
-            nn, dnn, _ = _normal_law(dd, k_h, k23, lin_load, tension)
+        dd, ff = _linear_solve(d, f, n, dn, g, ft, slope, slip, d0, c_n, c_nf,
+                               gam0, c_g, c_gn, k_h, k23, lin_load, tension,
+                               scale_d, scale_f)
         if abs(dd - d) / scale_d + abs(ff - f) / scale_f < _TRANSIENT_TOL:
             if call == 0:       # accepted at once: book its work
                 _tr_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta,
@@ -123,6 +193,37 @@ def _solve_contact_transient(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23,
     if n <= 0.0 and tension == 0.0:
         return 0.0, 0.0, ok, 0.0, _TRANSIENT_CALLS + calls, True
     return n, f, ok, n23, _TRANSIENT_CALLS + calls, True
+
+
+@_njit
+def _linear_solve(d, f, n, dn, g, ft, slope, slip, d0, c_n, c_nf, gam0, c_g,
+                  c_gn, k_h, k23, lin_load, tension, scale_d, scale_f):
+    """The step's equations solved on the linear model of the creep force
+    about the point called at ``(d, f)`` (normal force ``n``, creepage
+    ``g``, force ``ft`` with its ``slope`` and ``slip`` part), the normal
+    law exact: 2x2 Newton.  Returns the solution ``(d, f)``."""
+    # dF/dN: the force at the bound grows as N; the adhering part
+    # keeps its displacements, and its stiffness b/L does not change
+    fn = slip / n if n > 0.0 else 0.0
+    dd = d
+    ff = f
+    nn, dnn = n, dn
+    for it in range(40):
+        gg = gam0 + c_gn * nn - c_g * ff
+        r1 = dd - d0 + c_n * nn + c_nf * ff
+        r2 = ff - (ft + slope * (gg - g) + fn * (nn - n))
+        if abs(r1) / scale_d + abs(r2) / scale_f < 1e-13:
+            break
+        j11 = 1.0 + c_n * dnn
+        j21 = -(slope * c_gn + fn) * dnn
+        j22 = 1.0 + slope * c_g
+        det = j11 * j22 - c_nf * j21
+        if det == 0.0:
+            break
+        dd -= (r1 * j22 - r2 * c_nf) / det
+        ff -= (j11 * r2 - j21 * r1) / det
+        nn, dnn, _ = _normal_law(dd, k_h, k23, lin_load, tension)
+    return dd, ff
 
 
 @_njit
