@@ -319,6 +319,39 @@ def test_trial_steps_leave_the_old_state_and_slope_is_the_derivative():
         assert 0.0 <= first[2] <= first[0]
 
 
+def test_patch_step_on_its_shape_is_the_step_and_a_trial_its_force():
+    """transient_step is patch_shape then patch_step, bit for bit (state,
+    work, returns); on that geometry a trial call returns the booked
+    call's force, slope and slip force bit for bit and writes neither
+    state nor work, and the force is piecewise linear in N at fixed
+    geometry: F(N + dN) - F(N) = dN slip_force / N while no node changes
+    between adhesion and slip (within 1e-9 of F)."""
+    for beta in (0.05, 1.0):
+        g = creepage_for(beta)
+        grid, u, aux, (work, sh, es) = _state_after(60, g)
+        un, auxn = np.zeros_like(u), np.zeros_like(aux)
+        ref = tr.transient_step(u, aux, un, auxn, work, sh, es, grid.eta,
+                                grid.x, g, N0, A0, B0, KC, CONTACT.friction)
+        ref_state, ref_work = un.copy(), work.copy()
+        shape = tr.patch_shape(sh, grid.eta, grid.x, A0, B0, KC)
+
+        def call(n, book):
+            un.fill(7.0)
+            return tr.patch_step(u, aux, un, auxn, work, sh, es, grid.eta,
+                                 grid.x, g, n, A0, B0, CONTACT.friction,
+                                 *shape, book)
+        assert call(N0, True) == ref
+        assert np.array_equal(un, ref_state)
+        assert np.array_equal(work, ref_work)
+        trial = call(N0, False)
+        assert trial[:3] == ref[:3] and trial[3] == 0.0
+        assert (un == 7.0).all() and not work.any()
+        dn = 1e-7 * N0
+        up = call(N0 + dn, False)
+        assert up[0] - ref[0] == pytest.approx(dn * ref[2] / N0, rel=1e-6,
+                                               abs=1e-9 * ref[0])
+
+
 def test_odd_in_the_creepage():
     """F(-gamma) = -F(gamma); the dissipation and the rail's work are even."""
     gs = creepage_for(1.0)

@@ -295,13 +295,17 @@ def _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
         lo, hi = _inside_range(x, m, h, aj)
         # the work of each node goes to es first (stores only: the loops
         # vectorise); a trial writes no state
-        if bookkeeping:
-            for c in range(m):
-                u_new[j, c] = 0.0
         if hi < lo:         # no node inside: all stored energy released
             if bookkeeping:
+                for c in range(m):
+                    u_new[j, c] = 0.0
                 energy = _release(u_old, j, 0, m - 1, ka, work, energy)
             continue
+        if bookkeeping:     # no traction outside the patch
+            for c in range(lo):
+                u_new[j, c] = 0.0
+            for c in range(hi + 1, m):
+                u_new[j, c] = 0.0
         # outside the patch and not leaving it in this step: nothing, or
         # stored energy released (the patch moved away from it); the work
         # is added in node order

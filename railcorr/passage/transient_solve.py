@@ -325,9 +325,14 @@ def _transient_accept(tr, j, i, a, b, r1):
     inv_b = 1.0 / b
     wb = tr.wb
     work = tr.work
-    for c in range(work.shape[0]):
+    # rail point base + c takes f1 of node c - 1's work, then f0 of node
+    # c's (in that order: one pass, no point read after it is written)
+    m = work.shape[0]
+    w_prev = 0.0
+    for c in range(m):
         w = work[c] * inv_b
-        wb[j, base + c] += f0 * w
-        wb[j, base + c + 1] += f1 * w
+        wb[j, base + c] = (wb[j, base + c] + f1 * w_prev) + f0 * w
+        w_prev = w
+    wb[j, base + m] += f1 * w_prev
 
 
