@@ -15,7 +15,8 @@ band, 10-100 mm, against the 0.12 dB gate).
 It also runs the passage with the patch with memory
 (``Model(tangential_contact="transient")``, docs/model.md §10) and
 prints its time beside the steady one's, as a multiple (target: at most
-2), with the transient step's calls per time step.
+2), with the calls of its node pass per time step (a trial and the
+solution, as a rule: docs/model.md §10, "In the passage").
 """
 
 from __future__ import annotations
@@ -90,7 +91,7 @@ def main(argv=None) -> int:
                                     f" loop {t_tr_loop / statistics.median(loops):.2f} x; "
                                     "target <= 2 x; "
                                     f"{t_runs[0]['transient_calls_per_step']:.2f}"
-                                    " transient steps per time step)"),
+                                    " calls of the node pass per time step)"),
     ]
     if not args.no_reference:
         ref = passage.simulate(track, wheel, prof, solver="reference")

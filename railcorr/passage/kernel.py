@@ -17,8 +17,9 @@ step's outputs.  The rest of the loop, one job a file:
   solution of the Hertz law and the Shen-Hedrick-Elkins creep law
   (``_solve_contact``);
 - :mod:`railcorr.passage.transient_solve` -- that solution with the patch
-  with memory (``_solve_contact_transient``, its bisection fallback) and
-  the patch's state through the loop;
+  with memory (``_solve_contact_transient`` on a geometry held through
+  the step; ``_solve_contact_exact`` and its bisection where that does
+  not settle) and the patch's state through the loop;
 - :mod:`railcorr._jit` -- the decorators, with the fast-math rule
   below.
 
