@@ -19,10 +19,14 @@ try:  # the compiled kernel; without numba the fast solver runs interpreted
     # the time loop alone, and its mode pass compiled into it (no copy)
     njit_loop = numba.njit(cache=True, fastmath=True)
     inline = numba.njit(cache=True, inline="always")
+    # IEEE arithmetic, compiled into each caller (no call, no reference
+    # counts of its array arguments): for the transient contact's passes,
+    # called from IEEE functions only
+    njit_inline = numba.njit(cache=True, fastmath=False, inline="always")
 except ImportError:  # pragma: no cover
     numba = None
 
     def njit(f):
         return f
 
-    njit_loop = inline = njit
+    njit_loop = inline = njit_inline = njit

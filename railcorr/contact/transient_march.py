@@ -19,6 +19,7 @@ import math
 # compiled with IEEE arithmetic, stated (railcorr._jit): the passage
 # kernel's copy and this one round the same; without numba, plain Python
 from railcorr._jit import njit as _njit
+from railcorr._jit import njit_inline as _njit_inline
 
 
 @_njit
@@ -179,16 +180,16 @@ def transient_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
     """
     if not (normal_force > 0.0 and a > 0.0 and b > 0.0 and kc > 0.0
             and mu > 0.0):
-        return _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta,
-                           x, creepage, 0.0, a, b, mu, 0.0, 0.0,
-                           bookkeeping)
+        return patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta,
+                          x, creepage, 0.0, a, b, mu, 0.0, 0.0,
+                          bookkeeping)
     shape_sum, flex = patch_shape(sh, eta, x, a, b, kc)
-    return _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
-                       creepage, normal_force, a, b, mu, shape_sum, flex,
-                       bookkeeping)
+    return patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
+                      creepage, normal_force, a, b, mu, shape_sum, flex,
+                      bookkeeping)
 
 
-@_njit
+@_njit_inline
 def patch_shape(sh, eta, x, a, b, kc):
     """The patch's geometry on the nodes, for :func:`patch_step`.
 
@@ -235,7 +236,7 @@ def patch_shape(sh, eta, x, a, b, kc):
     return shape_sum, (4.0 / ny) * s_sum * a * a * b / kc
 
 
-@_njit
+@_njit_inline
 def patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
                creepage, normal_force, a, b, mu, shape_sum, flex,
                bookkeeping=True):
@@ -243,27 +244,14 @@ def patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
 
     ``sh``, ``shape_sum`` and ``flex`` are :func:`patch_shape`'s for the
     semi-axes ``a``, ``b`` (and the stiffness it was given); the traction
-    bound is ``mu`` times the pressure of ``normal_force`` on that shape.
-    At a fixed geometry and state the force is piecewise linear in the
-    creepage and in the normal force, with the returned slope and slip
-    force (``dF/dN = slip_force / N``).  Arguments and returns as
-    :func:`transient_step`'s.
+    bound is ``mu`` times the pressure of ``normal_force`` on that shape
+    (``normal_force``, ``shape_sum`` or ``mu`` <= 0: no contact,
+    everything released).  At a fixed geometry and state the force is
+    piecewise linear in the creepage and in the normal force, with the
+    returned slope and slip force (``dF/dN = slip_force / N``).
+    Arguments and returns as :func:`transient_step`'s.  Compiled into its
+    callers (no call).
     """
-    if not (normal_force > 0.0 and shape_sum > 0.0 and mu > 0.0):
-        return _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta,
-                           x, creepage, 0.0, a, b, mu, 0.0, 0.0,
-                           bookkeeping)
-    return _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
-                       creepage, normal_force, a, b, mu, shape_sum, flex,
-                       bookkeeping)
-
-
-@_njit
-def _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
-                creepage, normal_force, a, b, mu, shape_sum, flex,
-                bookkeeping):
-    """The node pass of :func:`patch_step` (``shape_sum`` 0: no contact,
-    everything released)."""
     ny = u_old.shape[0]
     m = u_old.shape[1]
     h = x[1] - x[0]
@@ -272,7 +260,7 @@ def _patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
     aux_new[0] = creepage
     g0 = aux_old[0]
     dg = creepage - g0
-    if shape_sum <= 0.0:
+    if not (normal_force > 0.0 and shape_sum > 0.0 and mu > 0.0):
         energy = _release_all(u_old, u_new, work, aux_old[1], aux_old[2], h)
         aux_new[1] = aux_old[1]
         aux_new[2] = aux_old[2]

@@ -22,6 +22,7 @@ from railcorr.contact.transient import patch_shape as _tr_shape
 from railcorr.contact.transient import patch_step as _tr_patch
 from railcorr.contact.transient import transient_step as _tr_step
 from railcorr._jit import njit as _njit
+from railcorr._jit import njit_inline as _njit_inline
 from railcorr.passage.contact_solve import _newton_start, _normal_law
 
 #: Most calls of the transient step in one step's contact solve.
@@ -88,7 +89,6 @@ def _solve_contact_transient(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23,
         if not shape_sum > 0.0:
             break
         settled = False
-        booked = False
         for call in range(_TRANSIENT_CALLS):
             g = gam0 + c_gn * n - c_g * f
             # the first call a trial (no work booked): on a held geometry
@@ -102,18 +102,18 @@ def _solve_contact_transient(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23,
                                    c_nf, gam0, c_g, c_gn, k_h, k23, lin_load,
                                    tension, scale_d, scale_f)
             if abs(dd - d) / scale_d + abs(ff - f) / scale_f < _TRANSIENT_TOL:
-                settled = True
-                break
+                if booked:
+                    settled = True
+                    break
+                # accepted at once: the same point again, booking its work
+                # (the same force, bit for bit)
+                continue
             d = dd
             f = ff
             n, dn, n23 = _normal_law(d, k_h, k23, lin_load, tension)
         if not settled:
             break
         if abs(n - n_geo) <= geometry_tol * n_geo:
-            if not booked:      # accepted at once: book its work
-                _tr_patch(u_old, aux_old, u_new, aux_new, work, sh, es, eta,
-                          x, g, n, a_g, b_g, mu, shape_sum, flex, True)
-                calls += 1
             return n, ft, True, n23_geo, calls, 0
         n_geo = n
         n23_geo = n23
@@ -195,7 +195,7 @@ def _solve_contact_exact(d0, c_n, c_nf, gam0, c_g, c_gn, k_h, k23, kc_unit,
     return n, f, ok, n23, _TRANSIENT_CALLS + calls, True
 
 
-@_njit
+@_njit_inline
 def _linear_solve(d, f, n, dn, g, ft, slope, slip, d0, c_n, c_nf, gam0, c_g,
                   c_gn, k_h, k23, lin_load, tension, scale_d, scale_f):
     """The step's equations solved on the linear model of the creep force
