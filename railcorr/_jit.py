@@ -3,9 +3,11 @@
 ``njit``: IEEE arithmetic, stated (``fastmath=False``), for every function
 the time loop calls (the passage's contact solves, the creep law and the
 transient step of :mod:`railcorr.contact`); ``njit_loop``: fast-math, for the time loop alone;
-``inline``: compiled into its caller (the loop's mode pass).  Why only the
-loop is fast-math, and why its callees state the flag, is in
-:mod:`railcorr.passage.kernel`.  Without numba the three return the
+``inline``: compiled into its caller (the loop's mode pass);
+``njit_inline``: IEEE arithmetic, compiled into each caller (the transient
+contact's passes, called from IEEE functions only).  Why only the loop is
+fast-math, and why its callees state the flag, is in
+:mod:`railcorr.passage.kernel`.  Without numba the four return the
 function as it is, and the passage runs interpreted.
 """
 
