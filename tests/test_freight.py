@@ -160,8 +160,10 @@ def test_transient_verdict_reads_the_peak_bands():
 @pytest.mark.slow
 def test_transient_creep_check_is_the_two_runs(tmp_path):
     """transient_creep_check: the peak bands and the wear filter are those
-    of band_runs with each tangential contact on the same realisation
-    (exact), and a cached check reads back the same."""
+    of band_runs with each tangential contact on the same realisation (the
+    peaks exact; the filter and its tilt within the rounding of the cached
+    band levels, 12 significant digits, that they are differences of two
+    and four of), and a cached check reads back the same."""
     from railcorr import passage as psg
 
     num = psg.Numerics(evaluated_bays=2)
@@ -179,9 +181,13 @@ def test_transient_creep_check_is_the_two_runs(tmp_path):
         assert row[f"{m}_peak_mm"] == float(rough.nominal_mm([lv.idxmax()])[0])
     filt = runs["transient"] - runs["steady"]
     at80 = rough.band_centre(0.080)
-    assert row["filter_80_db"] == pytest.approx(filt.loc[at80], abs=1e-9)
+    # half the last digit of a level written at 12 significant digits
+    biggest = max(float(lv.abs().max()) for lv in runs.values())
+    half_ulp = 0.5 * 10.0 ** (np.floor(np.log10(biggest)) + 1 - 12)
+    assert row["filter_80_db"] == pytest.approx(filt.loc[at80],
+                                                abs=2 * half_ulp)
     assert row["tilt_db"] == pytest.approx(
-        filt.loc[runs["steady"].idxmax()] - filt.loc[at80], abs=1e-9)
+        filt.loc[runs["steady"].idxmax()] - filt.loc[at80], abs=4 * half_ulp)
     assert row["paper_mm"] == 63.0 and bool(row["freight"])
     again = fr.transient_creep_check(SILENT_TRACK, [case], [0], numerics=num,
                                      name="fc", directory=tmp_path)
