@@ -161,9 +161,10 @@ def transient_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
     mu : float, -
         Friction coefficient.
     bookkeeping : bool
-        Book the frictional work (default).  False: a trial call, which
-        writes the same state, force, slope and slip force but no work
-        (``work`` zero, ``energy`` 0), at less cost.
+        Book the frictional work and write the new state (default).
+        False: a trial call, which returns the same force, slope and slip
+        force but, in contact, writes no state and no work (``work`` zero,
+        ``energy`` 0), at less cost.
 
     Returns
     -------
@@ -281,8 +282,8 @@ def patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
     for j in range(ny):
         aj = a * math.sqrt(1.0 - eta[j] * eta[j])
         lo, hi = _inside_range(x, m, h, aj)
-        # the work of each node goes to es first (stores only: the loops
-        # vectorise); a trial writes no state
+        # the work of each node goes to es first, then to work in node
+        # order; a trial writes no state
         if hi < lo:         # no node inside: all stored energy released
             if bookkeeping:
                 for c in range(m):
@@ -339,8 +340,8 @@ def patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
             else:
                 slope_n += w * ell * tm
             es[c] = e * area
-        # the nodes between: whole cells, weight h; branch-free (the
-        # formulas of _node), so that the loop vectorises
+        # the nodes between: whole cells, weight h (the formulas of _node,
+        # inline)
         stuck_sum = 0.0
         if not bookkeeping:     # the force only
             for c in range(lo + 1, hi):
@@ -388,8 +389,6 @@ def patch_step(u_old, aux_old, u_new, aux_new, work, sh, es, eta, x,
         energy = _release(u_old, j, hi + 1, m - 1, ka, work, energy)
     scale = h * dy * inv_flex
     return force * scale, slope * scale, slip * scale, energy
-
-
 
 
 @_njit

@@ -155,7 +155,8 @@ TRANSIENT_WINDOW_MARGIN = 1.15
 #: stiffness) of a time step while the solved N is within this share of
 #: the N it was made at: the semi-axes are then within a third of it of
 #: the solved N's (docs/model.md §10, "In the passage"; 0: the geometry
-#: follows N at every call, the reference the held one is tested against).
+#: made again until it is that of the solved N, the reference the held one
+#: is tested against).
 TRANSIENT_GEOMETRY_TOL = 1e-3
 
 
